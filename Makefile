@@ -1,0 +1,59 @@
+# The two commands a user needs: `make book` and `make test`. Both set up .venv first.
+.DEFAULT_GOAL := help
+SHELL := /bin/bash
+
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+UV_VERSION := 0.13.13
+# The environment is rebuilt when the lock file or the package description changes.
+STAMP := $(VENV)/.installed
+HOST ?= 127.0.0.1
+PORT ?= 8000
+JB_FLAGS := --builder html --all -W -n --keep-going
+
+.PHONY: help venv book student test lint serve clean lock
+
+help:
+	@echo "make book     build the course website into _build/html (executes every notebook)"
+	@echo "make student  build the student edition (no solutions) into _build/student/html"
+	@echo "make test     run the library tests, nbval over every notebook and the site tests"
+	@echo "make serve    preview _build/html on http://$(HOST):$(PORT)/"
+	@echo "make lint     ruff over the library, tests, benchmarks and notebooks"
+	@echo "make lock     re-resolve requirements.lock after editing pyproject.toml"
+	@echo "make clean    remove _build (keeps .venv)"
+
+venv: $(STAMP)
+
+$(STAMP): requirements.lock pyproject.toml
+	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check uv==$(UV_VERSION)
+	$(BIN)/uv pip sync --quiet --python $(BIN)/python --require-hashes requirements.lock
+	$(BIN)/uv pip install --quiet --python $(BIN)/python --no-deps --editable .
+	@touch $@
+
+book: $(STAMP)
+	$(BIN)/jupyter-book build . $(JB_FLAGS)
+	@echo "Open _build/html/index.html"
+
+test: $(STAMP)
+	$(BIN)/python -m pytest
+
+lint: $(STAMP)
+	$(BIN)/ruff check .
+	$(BIN)/ruff format --check lagrange_lib tests benchmarks
+
+serve:
+	@test -f _build/html/index.html || { echo "No site yet: run 'make book' first."; exit 1; }
+	$(PYTHON) -m http.server $(PORT) --bind $(HOST) --directory _build/html
+
+lock: $(VENV)
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check uv==$(UV_VERSION)
+	$(BIN)/uv pip compile pyproject.toml --all-extras --python-version 3.11 \
+	  --python-platform x86_64-manylinux_2_28 --generate-hashes -o requirements.lock
+
+$(VENV):
+	$(PYTHON) -m venv $(VENV)
+
+clean:
+	rm -rf _build
