@@ -1,0 +1,78 @@
+# Jupyter Book 1 configuration of the course companion (jupyter-book>=1.0.4.post1,<2).
+title: "Lagrangian Formalism: a computational companion"
+author: The Lagrangian Formalism course companion team
+copyright: "2026"
+logo: ""
+only_build_toc_files: true
+exclude_patterns:
+  - _build
+  - .venv
+  - tests
+  - benchmarks
+  - README.md
+  - .ci
+  - .pytest_cache
+  - .ruff_cache
+  - .hypothesis
+  - "**/.pytest_cache"
+  - "**.ipynb_checkpoints"
+
+execute:
+  # Notebooks run at build time; results are cached in _build/.jupyter_cache, so an
+  # unchanged notebook is not executed again. A cell that raises fails the build.
+  execute_notebooks: cache
+  timeout: 300
+  allow_errors: false
+  stderr_output: show
+  run_in_temp: false
+
+parse:
+  # Overriding this list replaces Jupyter Book's defaults, so the ones we use are repeated.
+  myst_enable_extensions:
+    - amsmath
+    - colon_fence
+    - deflist
+    - dollarmath
+    - linkify
+    - substitution
+    - tasklist
+  myst_dmath_double_inline: true
+
+bibtex_bibfiles:
+  - book/references.bib
+
+html:
+  home_page_in_navbar: true
+  use_repository_button: false
+  use_issues_button: false
+  use_edit_page_button: false
+
+launch_buttons:
+  notebook_interface: jupyterlab
+  binderhub_url: ""
+  colab_url: ""
+  thebe: false
+
+repository:
+  url: ""
+  path_to_book: ""
+  branch: main
+
+sphinx:
+  extra_extensions:
+    - sphinx_exercise
+    - sphinx_proof
+    - sphinx.ext.autodoc
+    - sphinx.ext.napoleon
+  config:
+    # sympy output is shown as LaTeX (typeset by MathJax), not as images or plain text.
+    nb_mime_priority_overrides:
+      - [html, text/latex, 15]
+      - [dirhtml, text/latex, 15]
+    # Numbered equations, figures and tables; equations numbered per page.
+    numfig: true
+    math_numfig: true
+    math_eqref_format: "({number})"
+    bibtex_reference_style: author_year
+    suppress_warnings: []
+    nitpicky: true
