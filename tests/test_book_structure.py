@@ -1,0 +1,91 @@
+"""The book's structure: table of contents, clean notebooks, every page on the library."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+import yaml
+
+from conftest import BOOK, ROOT
+
+PAGE_SUFFIXES = (".ipynb", ".md")
+
+
+def toc_files() -> list[str]:
+    """Every file named in _toc.yml, as a path without suffix relative to the root."""
+    toc = yaml.safe_load((ROOT / "_toc.yml").read_text())
+    found = [toc["root"]]
+
+    def walk(node):
+        if isinstance(node, dict):
+            if "file" in node:
+                found.append(node["file"])
+            for value in node.values():
+                walk(value)
+        elif isinstance(node, list):
+            for item in node:
+                walk(item)
+
+    walk({k: v for k, v in toc.items() if k != "root"})
+    return found
+
+
+def book_pages() -> list[Path]:
+    return sorted(
+        p
+        for p in BOOK.rglob("*")
+        if p.suffix in PAGE_SUFFIXES and ".ipynb_checkpoints" not in p.parts
+    )
+
+
+def notebooks() -> list[Path]:
+    return [p for p in book_pages() if p.suffix == ".ipynb"]
+
+
+def test_every_toc_entry_has_a_file():
+    missing = []
+    for entry in toc_files():
+        if not any((ROOT / (entry + s)).is_file() for s in PAGE_SUFFIXES):
+            missing.append(entry)
+    assert not missing, f"_toc.yml names pages that do not exist: {missing}"
+
+
+def test_every_page_is_in_the_toc():
+    listed = {str(Path(e)) for e in toc_files()}
+    absent = [
+        str(p.relative_to(ROOT))
+        for p in book_pages()
+        if str(p.relative_to(ROOT).with_suffix("")) not in listed
+    ]
+    assert not absent, f"pages in book/ missing from _toc.yml: {absent}"
+
+
+def test_toc_lists_each_page_once():
+    entries = toc_files()
+    assert len(entries) == len(set(entries)), "a page appears twice in _toc.yml"
+
+
+def test_there_are_notebooks():
+    assert notebooks(), "book/ holds no notebooks"
+
+
+@pytest.mark.parametrize("path", notebooks(), ids=lambda p: str(p.relative_to(BOOK)))
+def test_notebook_is_stored_without_outputs(path: Path):
+    nb = json.loads(path.read_text())
+    dirty = [
+        i
+        for i, cell in enumerate(nb["cells"])
+        if cell["cell_type"] == "code" and (cell.get("outputs") or cell.get("execution_count"))
+    ]
+    assert not dirty, f"{path.name}: cells {dirty} carry outputs or execution counts; strip them"
+
+
+@pytest.mark.parametrize("path", notebooks(), ids=lambda p: str(p.relative_to(BOOK)))
+def test_notebook_runs_on_the_python3_kernel_and_uses_the_library(path: Path):
+    nb = json.loads(path.read_text())
+    assert nb["metadata"]["kernelspec"]["name"] == "python3"
+    code = "\n".join("".join(c["source"]) for c in nb["cells"] if c["cell_type"] == "code")
+    assert "lagrange_lib" in code, f"{path.name} does not call lagrange_lib"
+    assert "assert " in code, f"{path.name} checks nothing: a page verifies what it states"

@@ -1,0 +1,69 @@
+"""Degrees of freedom n = 3N − K with K the number of independent constraints (§2-1)."""
+
+from __future__ import annotations
+
+import pytest
+import sympy as sp
+
+from lagrange_lib import ConstraintError, LagrangeTypeError, degrees_of_freedom, t
+from lagrange_lib import independent_constraints as K
+
+x, y, z = sp.symbols("x y z", real=True)
+x1, y1, z1, x2, y2, z2 = sp.symbols("x1 y1 z1 x2 y2 z2", real=True)
+l, l1, l2, a = sp.symbols("l l1 l2 a", positive=True)
+
+
+def test_simple_and_double_pendulum():
+    assert degrees_of_freedom([z, x**2 + y**2 - l**2], [x, y, z]) == 1
+    cons = [z1, z2, x1**2 + y1**2 - l1**2, (x2 - x1) ** 2 + (y2 - y1) ** 2 - l2**2]
+    assert degrees_of_freedom(cons, [x1, y1, z1, x2, y2, z2]) == 2
+
+
+def test_equations_are_accepted_as_eq():
+    assert degrees_of_freedom([sp.Eq(z, 0), sp.Eq(x**2 + y**2, l**2)], [x, y, z]) == 1
+
+
+def test_redundant_constraints_do_not_count():
+    assert K([z, 2 * z], [x, y, z]) == 1
+    assert K([z, x**2 + y**2 - l**2, 3 * z - (x**2 + y**2 - l**2)], [x, y, z]) == 2
+    assert degrees_of_freedom([x - y, y - z, x - z], [x, y, z]) == 1
+
+
+def test_rank_is_taken_on_the_constraint_set_not_off_it():
+    # Off the set z = 0 the gradients (0,0,1) and (z,0,1+x) are independent; on it they are not.
+    assert K([z, z + x * z], [x, y, z]) == 1
+    # (x^2+y^2-l^2)^2 has a vanishing gradient on the circle: it adds nothing.
+    assert K([z, x**2 + y**2 - l**2, (x**2 + y**2 - l**2) ** 2], [x, y, z]) == 2
+
+
+def test_rigid_body_of_three_particles_has_six_degrees_of_freedom():
+    pts = sp.symbols("x1:4 y1:4 z1:4", real=True)
+    X, Y, Z = pts[0:3], pts[3:6], pts[6:9]
+    d = lambda i, j: (X[i] - X[j]) ** 2 + (Y[i] - Y[j]) ** 2 + (Z[i] - Z[j]) ** 2 - a**2  # noqa: E731
+    assert degrees_of_freedom([d(0, 1), d(1, 2), d(0, 2)], list(pts)) == 6
+
+
+def test_time_dependent_constraint_counts_like_any_other():
+    length = sp.Function("l", positive=True)(t)
+    assert degrees_of_freedom([z, x**2 + y**2 - length**2], [x, y, z]) == 1
+    assert degrees_of_freedom([z, x - sp.cos(t)], [x, y, z]) == 1
+
+
+def test_no_constraints_leaves_every_coordinate_free():
+    assert degrees_of_freedom([], [x, y, z]) == 3
+
+
+def test_errors_name_the_problem():
+    with pytest.raises(ConstraintError, match="consistent"):
+        degrees_of_freedom([x**2 + y**2 + 1], [x, y, z])
+    with pytest.raises(ConstraintError, match="involves none of the coordinates"):
+        degrees_of_freedom([l - 2], [x, y, z])
+    with pytest.raises(LagrangeTypeError, match="string"):
+        degrees_of_freedom(["x - y"], [x, y, z])
+    q = sp.Function("q")(t)
+    with pytest.raises(ConstraintError, match="velocities"):
+        degrees_of_freedom([q.diff(t) - 1], [q])
+    with pytest.raises(ConstraintError, match="twice"):
+        degrees_of_freedom([x], [x, x])
+    with pytest.raises(ConstraintError, match="not a coordinate symbol"):
+        degrees_of_freedom([x], [x + y])
