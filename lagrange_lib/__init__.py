@@ -2,10 +2,17 @@
 
 The public contract (see the README and the API page of the book):
 
->>> from lagrange_lib import t, coordinates, Particle, System, degrees_of_freedom
+>>> from lagrange_lib import t, coordinates, Particle, System
+>>> (phi,) = coordinates("phi")
 """
 
-from .constraints import degrees_of_freedom, independent_constraints
+from .constraints import (
+    ConstraintKind,
+    classify_constraint,
+    degrees_of_freedom,
+    independent_constraints,
+    is_integrable,
+)
 from .coordinates import (
     cartesian,
     check_coordinates,
@@ -14,6 +21,13 @@ from .coordinates import (
     polar,
     spherical,
     t,
+)
+from .equations import (
+    energy_function,
+    generalized_forces,
+    lagrange_equations,
+    metric_tensor,
+    solve_accelerations,
 )
 from .errors import (
     ConstraintError,
@@ -37,8 +51,16 @@ __all__ = [
     "spherical",
     "Particle",
     "System",
+    "lagrange_equations",
+    "solve_accelerations",
+    "metric_tensor",
+    "generalized_forces",
+    "energy_function",
     "degrees_of_freedom",
     "independent_constraints",
+    "classify_constraint",
+    "ConstraintKind",
+    "is_integrable",
     "LagrangeError",
     "LagrangeTypeError",
     "CoordinateError",

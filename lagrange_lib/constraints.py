@@ -8,13 +8,22 @@ counts the *independent* constraints: the rank of the constraint Jacobian
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import sympy as sp
 from scipy.optimize import least_squares
 
+from .coordinates import t
 from .errors import ConstraintError, LagrangeTypeError
 
-__all__ = ["degrees_of_freedom", "independent_constraints"]
+__all__ = [
+    "degrees_of_freedom",
+    "independent_constraints",
+    "classify_constraint",
+    "ConstraintKind",
+    "is_integrable",
+]
 
 _SEED = 20240917  # fixed, so that a count is the same on every run
 
@@ -145,3 +154,159 @@ def degrees_of_freedom(constraints, cartesian) -> int:
     """
     variables = _as_variables(cartesian)
     return len(variables) - independent_constraints(constraints, variables)
+
+
+# --- kinds of constraint (§2-7) ------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class ConstraintKind:
+    """How a constraint is classified  (§2-7).
+
+    ``holonomic``: expressible as f(r_1, …, r_N, t) = 0. ``rheonomic``: depends on
+    time explicitly (∂f/∂t ≠ 0); ``scleronomic`` is its opposite. For a velocity
+    constraint, ``pfaffian`` holds its coefficients (a_1, …, a_m; a_t) in
+    Σ a_i ẋ_i + a_t = 0, and ``integrable`` whether that form is integrable.
+    """
+
+    holonomic: bool
+    rheonomic: bool
+    kind: str
+    pfaffian: tuple | None = None
+    integrable: bool | None = None
+
+    @property
+    def scleronomic(self) -> bool:
+        return not self.rheonomic
+
+    def __str__(self) -> str:
+        return self.kind
+
+
+def _explicit_time(expr, variables) -> bool:
+    """Does expr depend on t other than through the listed coordinates?"""
+    stand_in = {v: sp.Dummy() for v in variables if not isinstance(v, sp.Symbol)}
+    plain = expr.xreplace(stand_in)
+    return bool(plain.has(t))
+
+
+def classify_constraint(constraint, cartesian) -> ConstraintKind:
+    """Holonomic or not, rheonomic or scleronomic  (§2-7).
+
+    ``constraint`` is an expression (or ``Eq``) equal to zero, or an inequality.
+    A constraint between the coordinates (and t) only is holonomic. A constraint on
+    velocities — coordinates given as functions of t, with their derivatives — that
+    is linear in them is a Pfaffian form Σ a_i ẋ_i + a_t = 0: it is holonomic exactly
+    when the form is integrable (:func:`is_integrable`), integrating factor or not.
+    An inequality, or a constraint non-linear in the velocities, is non-holonomic.
+    A constraint is rheonomic when it involves t explicitly (∂f/∂t ≠ 0).
+    """
+    variables = _as_variables(cartesian)
+    if isinstance(constraint, sp.core.relational.Relational) and not isinstance(
+        constraint, sp.Equality
+    ):
+        expr = constraint.lhs - constraint.rhs
+        return ConstraintKind(
+            False,
+            _explicit_time(expr, variables),
+            "non-holonomic (an inequality, not an equation)",
+        )
+    (expr,) = _as_expressions([constraint])
+    velocities = [v.diff(t) for v in variables if not isinstance(v, sp.Symbol)]
+    if not expr.has(sp.Derivative):
+        rheo = _explicit_time(expr, variables)
+        return ConstraintKind(True, rheo, f"holonomic, {'rheonomic' if rheo else 'scleronomic'}")
+    if len(velocities) != len(variables):
+        raise ConstraintError(
+            f"constraint {expr} involves velocities; give the coordinates as functions of t "
+            "(e.g. sympy.Function('x')(t)) so that their derivatives can be recognised."
+        )
+    stray = {d for d in expr.atoms(sp.Derivative) if d not in velocities}
+    if stray:
+        raise ConstraintError(
+            f"constraint {expr} contains {', '.join(map(str, stray))}, which is not the "
+            "velocity of a listed coordinate."
+        )
+    plain_v = [sp.Dummy(f"v{i}") for i in range(len(velocities))]
+    flat = expr.xreplace(dict(zip(velocities, plain_v, strict=True)))
+    coeffs = [sp.diff(flat, v) for v in plain_v]
+    if any(c.has(*plain_v) for c in coeffs):
+        rheo = _explicit_time(flat, variables)
+        return ConstraintKind(False, rheo, "non-holonomic (non-linear in the velocities)")
+    a_t = sp.expand(flat.xreplace({v: 0 for v in plain_v}))
+    rheo = _explicit_time(sp.Add(*coeffs, a_t), variables) or a_t != 0
+    plain_x = [sp.Dummy(str(v.func)) for v in variables]
+    to_plain = dict(zip(variables, plain_x, strict=True))
+    form = [c.xreplace(to_plain) for c in coeffs]
+    names = list(plain_x)
+    if rheo:
+        form.append(a_t.xreplace(to_plain))
+        names.append(t)
+    integrable = is_integrable([form], names)
+    time = "rheonomic" if rheo else "scleronomic"
+    if integrable:
+        kind = f"holonomic ({time}), an integrable velocity constraint"
+    else:
+        kind = f"non-holonomic, a non-integrable Pfaffian form ({time})"
+    return ConstraintKind(integrable, rheo, kind, tuple(coeffs) + (a_t,), integrable)
+
+
+def is_integrable(forms, variables) -> bool:
+    """Are the Pfaffian constraints Σ_i a_ki dx_i = 0 (k = 1 … K) integrable?  (§2-7, Frobenius)
+
+    ``forms`` holds one list of coefficients a_k1 … a_km per constraint, ``variables``
+    the m variables x_i (include t as a variable for a time-dependent form). The allowed
+    directions X (with Σ_i a_ki X^i = 0 for every k) form a distribution; by Frobenius'
+    theorem the constraints integrate to K relations f_k(x) = 0 — they are holonomic —
+    exactly when every Lie bracket [X, Y]^i = Σ_j (X^j ∂_j Y^i − Y^j ∂_j X^i) of two allowed
+    directions is allowed again. A form that needs an integrating factor, such as
+    y dx − x dy, is integrable.
+
+    >>> import sympy as sp
+    >>> x, y, th = sp.symbols("x y theta")
+    >>> is_integrable([[sp.sin(th), -sp.cos(th), 0]], [x, y, th])   # knife edge
+    False
+    >>> is_integrable([[y, -x]], [x, y])
+    True
+    """
+    if isinstance(variables, sp.Basic):
+        variables = [variables]
+    variables = list(variables)
+    if not variables or len(set(variables)) != len(variables):
+        raise ConstraintError("give the variables of the forms once each, e.g. [x, y, theta].")
+    for v in variables:
+        if not isinstance(v, sp.Symbol):
+            raise ConstraintError(f"{v!r} is not a plain symbol; Pfaffian forms use symbols.")
+    if isinstance(forms, sp.MatrixBase):
+        forms = forms.tolist()
+    forms = [list(f) for f in forms]
+    if not forms:
+        raise ConstraintError("give at least one Pfaffian form (a list of coefficients).")
+    for k, f in enumerate(forms):
+        if len(f) != len(variables):
+            raise ConstraintError(
+                f"Pfaffian form {k} has {len(f)} coefficients for {len(variables)} variables "
+                f"({', '.join(map(str, variables))}); give one coefficient per variable."
+            )
+        for c in f:
+            if isinstance(c, str):
+                raise LagrangeTypeError(f"coefficient {c!r} of form {k} is a string.")
+    A = sp.Matrix([[sp.sympify(c) for c in f] for f in forms])
+    if all(c == 0 for c in A):
+        raise ConstraintError("every coefficient is zero: the forms constrain nothing.")
+    directions = A.nullspace(simplify=True)
+    for i, X in enumerate(directions):
+        for Y in directions[i + 1 :]:
+            bracket = sp.Matrix(
+                [
+                    sum(
+                        X[j] * sp.diff(Y[k], v) - Y[j] * sp.diff(X[k], v)
+                        for j, v in enumerate(variables)
+                    )
+                    for k in range(len(variables))
+                ]
+            )
+            residual = A * bracket
+            if any(sp.simplify(sp.together(r)) != 0 for r in residual):
+                return False
+    return True

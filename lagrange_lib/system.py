@@ -1,8 +1,14 @@
-"""Particles and systems: a cached view over the pure functions of the library  (§2-1).
+"""Particles and systems: a cached view over the pure functions of the library.
 
 A :class:`System` is built from particle positions r_i(q, t) in Cartesian
 components — the transformation relations of §2-1 — and from them everything
-else follows.
+else follows:
+
+    ∂r_i/∂q_α (Jacobians)  →  ṙ_i = Σ_α ∂r_i/∂q_α q̇_α + ∂r_i/∂t
+    E_c = ½ Σ_i m_i ṙ_i² = ½ q̇ᵀ M q̇ + bᵀ q̇ + T₀,    M_αβ = Σ_i m_i ∂r_i/∂q_α · ∂r_i/∂q_β
+    L = E_c − U,   Φ_α = Σ_i F_i · ∂r_i/∂q_α,   M q̈ = F (Christoffel symbols of M)
+
+Every quantity is computed once, on first use, and cached.
 """
 
 from __future__ import annotations
@@ -15,6 +21,15 @@ import numpy as np
 import sympy as sp
 
 from .coordinates import as_position, check_coordinates, t
+from .equations import (
+    PlainCoordinates,
+    _is_zero,
+    _solve_jointly,
+    collect_parameters,
+    lagrange_equations,
+    linear_in_accelerations,
+    tidy,
+)
 from .errors import LagrangeTypeError, ParameterError, PositionError
 
 __all__ = ["Particle", "System"]
@@ -121,7 +136,7 @@ class System:
 
     @property
     def positions(self) -> tuple[sp.Matrix, ...]:
-        """r_i(q, t) for every particle, in Cartesian components."""
+        """r_i(q, t) for every particle, in Cartesian components  (§2-1)."""
         return tuple(p.position for p in self.particles)
 
     @property
@@ -132,6 +147,261 @@ class System:
     def dof(self) -> int:
         """n: the number of generalized coordinates, one per degree of freedom  (§2-1)."""
         return len(self.coordinates)
+
+    @cached_property
+    def _plain(self) -> PlainCoordinates:
+        return PlainCoordinates.of(self.coordinates)
+
+    @cached_property
+    def _plain_positions(self) -> tuple[sp.Matrix, ...]:
+        return tuple(r.applyfunc(self._plain.plain) for r in self.positions)
+
+    @cached_property
+    def _plain_jacobians(self) -> tuple[sp.Matrix, ...]:
+        return tuple(r.jacobian(self._plain.q) for r in self._plain_positions)
+
+    @property
+    def jacobians(self) -> tuple[sp.Matrix, ...]:
+        """∂r_i/∂q_α for every particle: a (components × n) matrix each  (§2-2)."""
+        return tuple(J.applyfunc(self._plain.unplain) for J in self._plain_jacobians)
+
+    @property
+    def velocities(self) -> tuple[sp.Matrix, ...]:
+        """ṙ_i = Σ_α ∂r_i/∂q_α q̇_α + ∂r_i/∂t for every particle  (§2-2)."""
+        qdot = sp.Matrix(self._plain.qdot)
+        return tuple(
+            (J * qdot + r.diff(t)).applyfunc(self._plain.unplain)
+            for J, r in zip(self._plain_jacobians, self._plain_positions, strict=True)
+        )
+
+    @cached_property
+    def is_scleronomic(self) -> bool:
+        """True when no transformation relation depends on t explicitly  (§2-7)."""
+        return not any(r.has(t) for r in self._plain_positions)
+
+    @cached_property
+    def _kinetic_parts(self):
+        """(M, b, T₀) on plain symbols, with E_c = ½ q̇ᵀ M q̇ + bᵀ q̇ + T₀."""
+        n = self.dof
+        J = self._plain_jacobians
+        v0 = [r.diff(t) for r in self._plain_positions]
+        q = self._plain.q
+        M = sp.zeros(n, n)
+        for a in range(n):
+            for b in range(a, n):
+                terms = [
+                    m * tidy((Ji[:, a].T * Ji[:, b])[0])
+                    for m, Ji in zip(self.masses, J, strict=True)
+                ]
+                M[a, b] = M[b, a] = collect_parameters(sp.Add(*terms), q)
+        bvec = sp.zeros(n, 1)
+        T0 = sp.Integer(0)
+        if not self.is_scleronomic:
+            for a in range(n):
+                terms = [
+                    m * tidy((Ji[:, a].T * w)[0])
+                    for m, Ji, w in zip(self.masses, J, v0, strict=True)
+                ]
+                bvec[a] = collect_parameters(sp.Add(*terms), q)
+            terms = [m * tidy((w.T * w)[0]) for m, w in zip(self.masses, v0, strict=True)]
+            T0 = collect_parameters(sp.Add(*terms), q) / 2
+        return M, bvec, T0
+
+    @property
+    def metric(self) -> sp.Matrix:
+        """The mass matrix M(q, t), with E_c = ½ Σ M_αβ q̇_α q̇_β + …  (§2-6).
+
+        M_αβ = Σ_i m_i ∂r_i/∂q_α · ∂r_i/∂q_β; for one particle M = m g with g the metric
+        tensor of the coordinates.
+        """
+        return self._kinetic_parts[0].applyfunc(self._plain.unplain)
+
+    @property
+    def kinetic_energy_parts(self) -> tuple[sp.Expr, sp.Expr, sp.Expr]:
+        """(T₂, T₁, T₀): the parts of E_c quadratic, linear and free of the velocities.
+
+        T₂ = ½ q̇ᵀ M q̇, T₁ = Σ_α b_α q̇_α with b_α = Σ_i m_i ∂r_i/∂q_α · ∂r_i/∂t, and
+        T₀ = ½ Σ_i m_i (∂r_i/∂t)². T₁ and T₀ vanish for a scleronomic system.
+        """
+        M, bvec, T0 = self._kinetic_parts
+        v = sp.Matrix(self._plain.qdot)
+        T2 = (v.T * M * v)[0] / 2
+        T1 = (bvec.T * v)[0]
+        return tuple(self._plain.unplain(e) for e in (T2, T1, T0))
+
+    @cached_property
+    def _plain_kinetic(self):
+        M, bvec, T0 = self._kinetic_parts
+        v = sp.Matrix(self._plain.qdot)
+        return (v.T * M * v)[0] / 2 + (bvec.T * v)[0] + T0
+
+    @property
+    def kinetic_energy(self) -> sp.Expr:
+        """E_c = ½ Σ_i m_i ṙ_i², written as ½ q̇ᵀ M q̇ + bᵀ q̇ + T₀  (§2-3)."""
+        return self._plain.unplain(self._plain_kinetic)
+
+    @cached_property
+    def _plain_potential(self):
+        return self._plain.plain(self.potential)
+
+    @cached_property
+    def _plain_lagrangian(self):
+        return self._plain_kinetic - self._plain_potential
+
+    @property
+    def lagrangian(self) -> sp.Expr:
+        """L = E_c − U  (§2-5)."""
+        return self._plain.unplain(self._plain_lagrangian)
+
+    @cached_property
+    def _plain_generalized_forces(self) -> tuple:
+        if self.forces is None:
+            return tuple(sp.Integer(0) for _ in self.coordinates)
+        forces = [f.applyfunc(self._plain.plain) for f in self.forces]
+        return tuple(
+            sp.Add(
+                *[(f.T * J[:, a])[0] for f, J in zip(forces, self._plain_jacobians, strict=True)]
+            )
+            for a in range(self.dof)
+        )
+
+    @property
+    def generalized_forces(self) -> tuple:
+        """Φ_α = Σ_i F_i · ∂r_i/∂q_α of the non-conservative forces (zeros if none)  (§2-2)."""
+        return tuple(self._plain.unplain(f) for f in self._plain_generalized_forces)
+
+    @cached_property
+    def _plain_momenta(self) -> tuple:
+        return tuple(sp.diff(self._plain_lagrangian, v) for v in self._plain.qdot)
+
+    @property
+    def momenta(self) -> tuple:
+        """p_α = ∂L/∂q̇_α, the generalized momenta  (§2-4)."""
+        return tuple(self._plain.unplain(p) for p in self._plain_momenta)
+
+    # --- the equations of motion ---------------------------------------------------------
+
+    @cached_property
+    def _velocity_dependent_potential(self) -> bool:
+        return self._plain_potential.has(*self._plain.qdot)
+
+    @cached_property
+    def _plain_equations_of_motion(self) -> tuple[sp.Matrix, sp.Matrix]:
+        """(M, F) on plain symbols with M q̈ = F.
+
+        F_α = Φ_α − Σ_βγ Γ_αβγ q̇_β q̇_γ − Σ_β (∂_t M_αβ + ∂_β b_α − ∂_α b_β) q̇_β
+              − ∂_t b_α + ∂_α T₀ − ∂_α U,
+        with the Christoffel symbols Γ_αβγ = ½ (∂_γ M_αβ + ∂_β M_αγ − ∂_α M_βγ).
+        """
+        P = self._plain
+        if self._velocity_dependent_potential:
+            eqs = lagrange_equations(self.lagrangian, self.coordinates, self.generalized_forces)
+            M, F = linear_in_accelerations(eqs, self.coordinates)
+            return M.applyfunc(P.plain), F.applyfunc(P.plain)
+        M, bvec, T0 = self._kinetic_parts
+        q, v, n = P.q, P.qdot, self.dof
+        dM = [M.diff(qk) for qk in q]
+        U = self._plain_potential
+        F = []
+        for a in range(n):
+            terms = []
+            for j in range(n):
+                for k in range(j, n):
+                    gamma = (dM[k][a, j] + dM[j][a, k] - dM[a][j, k]) / 2
+                    if gamma != 0:
+                        terms.append((1 if j == k else 2) * gamma * v[j] * v[k])
+            if not self.is_scleronomic:
+                for j in range(n):
+                    coeff = M[a, j].diff(t) + bvec[a].diff(q[j]) - bvec[j].diff(q[a])
+                    if coeff != 0:
+                        terms.append(coeff * v[j])
+                terms.append(bvec[a].diff(t) - T0.diff(q[a]))
+            terms.append(collect_parameters(U.diff(q[a]), q))
+            F.append(self._plain_generalized_forces[a] - sp.Add(*terms))
+        return M, sp.Matrix(F)
+
+    def equations_of_motion(self) -> tuple[sp.Matrix, sp.Matrix]:
+        """(M, F) with M(q, t) q̈ = F(q, q̇, t): Lagrange's equations, linear in q̈  (§2-3)."""
+        M, F = self._plain_equations_of_motion
+        return M.applyfunc(self._plain.unplain), F.applyfunc(self._plain.unplain)
+
+    @property
+    def equations(self) -> tuple:
+        """Lagrange residuals d/dt(∂L/∂q̇_α) − ∂L/∂q_α − Φ_α, one per coordinate  (§2-3, §2-5).
+
+        Each equals M q̈ − F; a motion makes every one of them zero.
+        """
+        M, F = self._plain_equations_of_motion
+        E = M * sp.Matrix(self._plain.qddot) - F
+        return tuple(self._plain.unplain(e) for e in E)
+
+    @cached_property
+    def _plain_accelerations(self) -> sp.Matrix:
+        M, F = self._plain_equations_of_motion
+        return _solve_jointly(M, F, self.coordinates)
+
+    @property
+    def accelerations(self) -> dict:
+        """{q̈_α: expression}: M q̈ = F solved for all accelerations together."""
+        acc = self._plain_accelerations
+        return {c.diff(t, 2): self._plain.unplain(acc[i]) for i, c in enumerate(self.coordinates)}
+
+    # --- first integrals -----------------------------------------------------------------
+
+    @cached_property
+    def _plain_energy_function(self):
+        if self._velocity_dependent_potential:
+            Lp = self._plain_lagrangian
+            return sp.Add(*[sp.diff(Lp, v) * v for v in self._plain.qdot]) - Lp
+        # Euler's theorem on homogeneous functions: Σ p q̇ − L = T₂ − T₀ + U.
+        M, _, T0 = self._kinetic_parts
+        v = sp.Matrix(self._plain.qdot)
+        return (v.T * M * v)[0] / 2 - T0 + self._plain_potential
+
+    @property
+    def energy_function(self) -> sp.Expr:
+        """h = Σ_α p_α q̇_α − L, the Jacobi integral (= T₂ − T₀ + U)  (§2-5, §2-7).
+
+        Conserved when ∂L/∂t = 0 and there are no generalized forces Φ; it equals the
+        energy E_c + U only when the system is scleronomic.
+        """
+        return self._plain.unplain(self._plain_energy_function)
+
+    @cached_property
+    def _explicitly_time_dependent(self) -> bool:
+        return not _is_zero(sp.diff(self._plain_lagrangian, t))
+
+    @cached_property
+    def _cyclic(self) -> tuple:
+        L = self._plain_lagrangian
+        return tuple(
+            c
+            for c, q in zip(self.coordinates, self._plain.q, strict=True)
+            if _is_zero(sp.diff(L, q))
+        )
+
+    @property
+    def cyclic_coordinates(self) -> tuple:
+        """The coordinates absent from L (∂L/∂q_α = 0): their momenta are conserved  (§2-4)."""
+        return self._cyclic
+
+    @property
+    def conserved_quantities(self) -> dict:
+        """{name: expression} of the first integrals the Lagrangian shows at once.
+
+        ``p_<q>`` for each cyclic coordinate q on which Φ does no work (Φ_q = 0), and
+        ``h``, the energy function, when ∂L/∂t = 0 and there are no generalized forces.
+        """
+        out = {}
+        index = {c: i for i, c in enumerate(self.coordinates)}
+        for c in self._cyclic:
+            i = index[c]
+            if _is_zero(self._plain_generalized_forces[i]):
+                out[f"p_{c.func}"] = self.momenta[i]
+        no_forces = all(_is_zero(f) for f in self._plain_generalized_forces)
+        if not self._explicitly_time_dependent and no_forces:
+            out["h"] = self.energy_function
+        return out
 
     @cached_property
     def parameters(self) -> tuple[sp.Symbol, ...]:

@@ -5,7 +5,14 @@ from __future__ import annotations
 import pytest
 import sympy as sp
 
-from lagrange_lib import ConstraintError, LagrangeTypeError, degrees_of_freedom, t
+from lagrange_lib import (
+    ConstraintError,
+    LagrangeTypeError,
+    classify_constraint,
+    degrees_of_freedom,
+    is_integrable,
+    t,
+)
 from lagrange_lib import independent_constraints as K
 
 x, y, z = sp.symbols("x y z", real=True)
@@ -67,3 +74,65 @@ def test_errors_name_the_problem():
         degrees_of_freedom([x], [x, x])
     with pytest.raises(ConstraintError, match="not a coordinate symbol"):
         degrees_of_freedom([x], [x + y])
+
+
+# --- kinds of constraint (§2-7) --------------------------------------------------------
+
+X, Y, TH, PH = (sp.Function(n)(t) for n in ("x", "y", "theta", "phi"))
+R = sp.Symbol("R", positive=True)
+
+
+def test_pendulum_constraints_are_holonomic_and_scleronomic():
+    for c in (z, x**2 + y**2 - l**2):
+        kind = classify_constraint(c, [x, y, z])
+        assert kind.holonomic and kind.scleronomic and not kind.rheonomic
+
+
+def test_time_dependent_constraints_are_rheonomic():
+    length = sp.Function("l", positive=True)(t)
+    assert classify_constraint(x**2 + y**2 - length**2, [x, y, z]).rheonomic
+    w = sp.Symbol("omega", positive=True)
+    # Bead on a hoop turning at ω: the bead stays in the hoop's turning plane.
+    hoop_plane = x * sp.sin(w * t) - y * sp.cos(w * t)
+    kind = classify_constraint(hoop_plane, [x, y, z])
+    assert kind.holonomic and kind.rheonomic and "rheonomic" in kind.kind
+
+
+def test_knife_edge_and_rolling_coin_are_not_holonomic():
+    knife = sp.sin(TH) * X.diff(t) - sp.cos(TH) * Y.diff(t)
+    kind = classify_constraint(knife, [X, Y, TH])
+    assert not kind.holonomic and kind.integrable is False and "non-holonomic" in kind.kind
+    x_, y_, th_, ph_ = sp.symbols("x y theta phi")
+    coin = [[1, 0, 0, -R * sp.cos(th_)], [0, 1, 0, -R * sp.sin(th_)]]
+    assert is_integrable(coin, [x_, y_, th_, ph_]) is False
+    assert is_integrable([coin[0]], [x_, y_, th_, ph_]) is False
+
+
+def test_integrable_forms_are_holonomic_even_with_an_integrating_factor():
+    x_, y_, z_, ph_ = sp.symbols("x y z phi")
+    assert is_integrable([[1, 0, -R]], [x_, y_, ph_])  # rolling straight: x = R φ + c
+    assert is_integrable([[y_, -x_]], [x_, y_])  # y dx − x dy = y² d(x/y)
+    assert is_integrable([[z_, z_, 1]], [x_, y_, z_])  # z(dx + dy + dz/z): factor 1/z
+    assert is_integrable([[y_ * z_, x_ * z_, x_ * y_]], [x_, y_, z_])  # d(xyz)
+    assert not is_integrable([[y_, x_ * z_, 1]], [x_, y_, z_])
+    wheel = X.diff(t) - R * PH.diff(t)
+    kind = classify_constraint(wheel, [X, PH])
+    assert kind.holonomic and kind.scleronomic and kind.pfaffian == (1, -R, 0)
+    ratio = Y * X.diff(t) - X * Y.diff(t)
+    assert classify_constraint(ratio, [X, Y]).holonomic
+
+
+def test_inequalities_and_non_linear_velocity_constraints_are_non_holonomic():
+    assert not classify_constraint(sp.Le(x**2 + y**2, l**2), [x, y]).holonomic
+    speed = X.diff(t) ** 2 + Y.diff(t) ** 2 - 1
+    assert not classify_constraint(speed, [X, Y]).holonomic
+
+
+def test_pfaffian_form_errors_name_the_problem():
+    x_, y_ = sp.symbols("x y")
+    with pytest.raises(ConstraintError, match="form 0 has 3 coefficients for 2 variables"):
+        is_integrable([[1, 2, 3]], [x_, y_])
+    with pytest.raises(ConstraintError, match="once each"):
+        is_integrable([[1, 2]], [x_, x_])
+    with pytest.raises(ConstraintError, match="velocities"):
+        classify_constraint(sp.Derivative(sp.Function("q")(t), t), [x, y])

@@ -1,0 +1,349 @@
+"""The library against closed forms, Newton's equations written by hand, and exact solutions."""
+
+from __future__ import annotations
+
+import pytest
+import sympy as sp
+
+from lagrange_lib import (
+    Particle,
+    System,
+    coordinates,
+    cylindrical,
+    energy_function,
+    generalized_forces,
+    lagrange_equations,
+    metric_tensor,
+    polar,
+    spherical,
+    t,
+)
+from lagrange_lib import catalogue as cat
+
+
+def zero(expr) -> bool:
+    """Zero after simplification; a matrix is zero when every entry is."""
+    if isinstance(expr, sp.MatrixBase):
+        return all(zero(e) for e in expr)
+    return sp.simplify(sp.expand(expr)) == 0
+
+
+def params(system):
+    return {str(p): p for p in system.parameters}
+
+
+def d(q, n=1):
+    return q.diff(t, n)
+
+
+# --- the source's worked example, corrected (§2-7) ------------------------------------
+
+
+def test_particle_in_spherical_coordinates_all_three_equations():
+    s = cat.particle_in_spherical_coordinates()
+    r, th, ph = s.coordinates
+    m = params(s)["m"]
+    U = s.potential
+    expected = [
+        m * d(r, 2) - m * r * d(th) ** 2 - m * r * sp.sin(th) ** 2 * d(ph) ** 2 + U.diff(r),
+        m * r**2 * d(th, 2)
+        + 2 * m * r * d(r) * d(th)
+        - m * r**2 * sp.sin(th) * sp.cos(th) * d(ph) ** 2
+        + U.diff(th),
+        m * r**2 * sp.sin(th) ** 2 * d(ph, 2)
+        + 2 * m * r * d(r) * d(ph) * sp.sin(th) ** 2
+        + 2 * m * r**2 * d(th) * d(ph) * sp.sin(th) * sp.cos(th)
+        + U.diff(ph),
+    ]
+    for ours, theirs in zip(s.equations, expected, strict=True):
+        assert zero(ours - theirs)
+    L = m / 2 * (d(r) ** 2 + (r * d(th)) ** 2 + (r * sp.sin(th) * d(ph)) ** 2) - U
+    assert zero(s.lagrangian - L)
+
+
+# --- metric tensor (§2-6) ----------------------------------------------------------------
+
+
+def test_metric_tables_of_the_source():
+    x, y, z, rho, phi, r, theta = sp.symbols("x y z rho phi r theta", positive=True)
+    assert metric_tensor(sp.Matrix([x, y, z]), [x, y, z]) == sp.eye(3)
+    assert metric_tensor(cylindrical(rho, phi, z), [rho, phi, z]) == sp.diag(1, rho**2, 1)
+    assert metric_tensor(spherical(r, theta, phi), [r, theta, phi]) == sp.diag(
+        1, r**2, r**2 * sp.sin(theta) ** 2
+    )
+    assert metric_tensor(polar(r, phi), [r, phi]) == sp.diag(1, r**2)
+
+
+def test_metric_of_a_map_the_source_does_not_treat():
+    # Parabolic coordinates x = στ, y = (τ² − σ²)/2: g = (σ² + τ²) 1.
+    s, u = sp.symbols("sigma tau", positive=True)
+    g = metric_tensor(sp.Matrix([s * u, (u**2 - s**2) / 2]), [s, u])
+    assert zero(g[0, 0] - (s**2 + u**2)) and zero(g[1, 1] - (s**2 + u**2)) and g[0, 1] == 0
+
+
+def test_metric_accepts_functions_of_t_and_gives_the_kinetic_energy():
+    r, th, ph = coordinates("r theta phi")
+    g = metric_tensor(spherical(r, th, ph), [r, th, ph])
+    m = sp.Symbol("m", positive=True)
+    s = System([Particle(m, spherical(r, th, ph))], [r, th, ph])
+    qd = sp.Matrix([d(r), d(th), d(ph)])
+    assert zero(s.kinetic_energy - m / 2 * (qd.T * g * qd)[0])
+    assert zero(s.metric - m * g)
+
+
+# --- generalized forces by virtual work (§2-2) -------------------------------------------
+
+
+def test_conservative_forces_give_minus_grad_u():
+    (phi,) = coordinates("phi")
+    m, g, l, k = sp.symbols("m g l k", positive=True)
+    x, y = sp.symbols("x y", real=True)
+    U_cart = m * g * y + k * (x**2 + y**2) / 2
+    F = sp.Matrix([-U_cart.diff(x), -U_cart.diff(y)])
+    r = sp.Matrix([l * sp.cos(phi), l * sp.sin(phi)])
+    F_on = F.subs({x: r[0], y: r[1]})
+    (Phi,) = generalized_forces([F_on], [r], [phi])
+    assert zero(Phi + U_cart.subs({x: r[0], y: r[1]}).diff(phi))
+
+
+def test_drag_and_driving_force_on_a_pendulum():
+    s = cat.damped_pendulum()
+    (phi,) = s.coordinates
+    p = params(s)
+    assert zero(s.generalized_forces[0] + p["b"] * p["l"] ** 2 * d(phi))
+    # A constant horizontal push F0 on the bob (y down): Φ = F0 l cos φ.
+    F0 = sp.Symbol("F0")
+    (Phi,) = generalized_forces([sp.Matrix([F0, 0])], s.positions, s.coordinates)
+    assert zero(Phi - F0 * p["l"] * sp.cos(phi))
+    m, l, g, b = p["m"], p["l"], p["g"], p["b"]
+    (eq,) = s.equations
+    assert zero(eq - (m * l**2 * d(phi, 2) + b * l**2 * d(phi) + m * g * l * sp.sin(phi)))
+
+
+# --- Newton's equations written by hand ----------------------------------------------------
+
+
+def test_simple_pendulum_is_newtons_tangential_equation():
+    s = cat.simple_pendulum()
+    (phi,) = s.coordinates
+    p = params(s)
+    assert zero(s.accelerations[d(phi, 2)] + p["g"] / p["l"] * sp.sin(phi))
+
+
+def test_atwood_machine_with_the_mass_of_the_movable_pulley_against_newton():
+    s = cat.atwood_machine(pulley_mass=True)
+    y1, y2 = s.coordinates
+    p = params(s)
+    m1, m2, m3, M, g = p["m1"], p["m2"], p["m3"], p["M"], p["g"]
+    a1, a2, TA, TB = sp.symbols("a1 a2 T_A T_B")
+    aB, a3 = -a1, -2 * a1 - a2  # the ropes: y1 + yB, (y2 − yB) + (y3 − yB) constant
+    newton = [
+        sp.Eq(m1 * a1, m1 * g - TA),
+        sp.Eq(M * aB, M * g - TA + 2 * TB),
+        sp.Eq(m2 * a2, m2 * g - TB),
+        sp.Eq(m3 * a3, m3 * g - TB),
+    ]
+    sol = sp.solve(newton, [a1, a2, TA, TB], dict=True)[0]
+    acc = s.accelerations
+    assert zero(acc[d(y1, 2)] - sol[a1])
+    assert zero(acc[d(y2, 2)] - sol[a2])
+    # Massless movable pulley, the textbook result:
+    # ÿ1 = g (m1(m2+m3) − 4 m2 m3) / (m1(m2+m3) + 4 m2 m3).
+    massless = cat.atwood_machine(pulley_mass=False)
+    expected = g * (m1 * (m2 + m3) - 4 * m2 * m3) / (m1 * (m2 + m3) + 4 * m2 * m3)
+    assert zero(massless.accelerations[d(y1, 2)] - expected)
+    assert zero(acc[d(y1, 2)].subs(M, 0) - expected)
+
+
+def test_particle_in_gravity_and_the_spring_are_newton():
+    s = cat.particle_in_gravity()
+    x, y, z = s.coordinates
+    g = params(s)["g"]
+    assert s.accelerations == {d(x, 2): 0, d(y, 2): 0, d(z, 2): -g}
+    spring = cat.vertical_spring()
+    (zz,) = spring.coordinates
+    p = params(spring)
+    expected = -p["g"] - p["k"] / p["m"] * (zz + p["l0"])
+    assert zero(spring.accelerations[d(zz, 2)] - expected)
+
+
+def test_driven_support_pendulum_is_newton_in_the_moving_frame():
+    s = cat.driven_support_pendulum()
+    (phi,) = s.coordinates
+    p = params(s)
+    g, l, a, w = p["g"], p["l"], p["a"], p["omega"]
+    x_support = a * sp.cos(w * t)
+    expected = -g / l * sp.sin(phi) - x_support.diff(t, 2) / l * sp.cos(phi)
+    assert zero(s.accelerations[d(phi, 2)] - expected)
+    assert not s.is_scleronomic
+    assert "h" not in s.conserved_quantities
+
+
+# --- closed forms: central force, two-body, hoop ---------------------------------------------
+
+
+def test_central_force_in_polar_coordinates():
+    s = cat.central_force()
+    r, phi = s.coordinates
+    m = params(s)["m"]
+    U = s.potential
+    er, ephi = s.equations
+    assert zero(er - (m * d(r, 2) - m * r * d(phi) ** 2 + U.diff(r)))
+    assert zero(ephi - (m * r**2 * d(phi, 2) + 2 * m * r * d(r) * d(phi)))
+    assert s.cyclic_coordinates == (phi,)
+    assert zero(s.conserved_quantities["p_phi"] - m * r**2 * d(phi))
+
+
+def test_two_body_reduced_mass_and_cyclic_coordinates():
+    s = cat.two_body()
+    X, Y, r, phi = s.coordinates
+    p = params(s)
+    m1, m2 = p["m1"], p["m2"]
+    mu = m1 * m2 / (m1 + m2)
+    T = (m1 + m2) / 2 * (d(X) ** 2 + d(Y) ** 2) + mu / 2 * (d(r) ** 2 + r**2 * d(phi) ** 2)
+    assert zero(s.kinetic_energy - T)
+    assert set(s.cyclic_coordinates) == {X, Y, phi}
+    cq = s.conserved_quantities
+    assert zero(cq["p_X"] - (m1 + m2) * d(X))
+    assert zero(cq["p_phi"] - mu * r**2 * d(phi))
+    assert "h" in cq and zero(cq["h"] - (T + s.potential))
+
+
+def test_bead_on_rotating_hoop_jacobi_integral_is_not_the_energy():
+    s = cat.bead_on_rotating_hoop()
+    (th,) = s.coordinates
+    p = params(s)
+    m, R, g, w = p["m"], p["R"], p["g"], p["omega"]
+    (eq,) = s.equations
+    assert zero(
+        eq
+        - (m * R**2 * d(th, 2) - m * R**2 * w**2 * sp.sin(th) * sp.cos(th) + m * g * R * sp.sin(th))
+    )
+    h = m * R**2 / 2 * d(th) ** 2 - m * R**2 * w**2 / 2 * sp.sin(th) ** 2 - m * g * R * sp.cos(th)
+    assert zero(s.energy_function - h)
+    assert zero(s.conserved_quantities["h"] - h)
+    energy = s.kinetic_energy + s.potential
+    assert zero(energy - h - m * R**2 * w**2 * sp.sin(th) ** 2)
+    T2, T1, T0 = s.kinetic_energy_parts
+    assert T1 == 0 and zero(T0 - m * R**2 * w**2 * sp.sin(th) ** 2 / 2)
+    assert not s.is_scleronomic
+    # h is conserved on every motion: dh/dt = 0 once the equation of motion holds.
+    dh = s.energy_function.diff(t).subs(d(th, 2), s.accelerations[d(th, 2)])
+    assert zero(dh)
+
+
+def test_driven_support_has_a_velocity_linear_part_and_dh_dt_is_minus_dl_dt():
+    s = cat.driven_support_pendulum()
+    (phi,) = s.coordinates
+    T2, T1, T0 = s.kinetic_energy_parts
+    assert T1 != 0 and T0 != 0
+    dh = s.energy_function.diff(t).subs(d(phi, 2), s.accelerations[d(phi, 2)])
+    # ∂L/∂t at fixed q, q̇:
+    v, q = sp.symbols("v q")
+    L_plain = s.lagrangian.subs(d(phi), v).subs(phi, q)
+    dLdt = L_plain.diff(t).subs(q, phi).subs(v, d(phi))
+    assert zero(dh + dLdt)
+
+
+# --- first integrals and definitions, on every catalogue system -------------------------------
+
+CATALOGUE = [
+    cat.simple_pendulum,
+    cat.double_pendulum,
+    cat.damped_pendulum,
+    cat.driven_support_pendulum,
+    cat.pendulum_on_cart,
+    cat.spherical_pendulum,
+    cat.bead_on_rotating_hoop,
+    cat.particle_in_gravity,
+    cat.central_force,
+    cat.vertical_spring,
+    cat.two_body,
+    cat.atwood_machine,
+    cat.particle_on_cone,
+]
+
+
+@pytest.mark.parametrize("make", CATALOGUE, ids=lambda f: f.__name__)
+def test_definitions_hold_on_every_catalogue_system(make):
+    s = make()
+    # T from the velocities, directly: ½ Σ m ṙ².
+    T = sum(m * (v.T * v)[0] for m, v in zip(s.masses, s.velocities, strict=True)) / 2
+    assert zero(s.kinetic_energy - T)
+    # The mass matrix is the Hessian of T in the velocities.
+    qd = [d(c) for c in s.coordinates]
+    hessian = sp.Matrix([[s.kinetic_energy.diff(a).diff(b) for b in qd] for a in qd])
+    assert zero(s.metric - hessian)
+    # Residuals equal the generic operator with the generalized forces.
+    generic = lagrange_equations(s.lagrangian, s.coordinates, s.generalized_forces)
+    for ours, theirs in zip(s.equations, generic, strict=True):
+        assert zero(sp.expand_trig(ours - theirs))
+    # h by its definition Σ p q̇ − L; equal to E_c + U when scleronomic.
+    assert zero(s.energy_function - energy_function(s.lagrangian, s.coordinates))
+    if s.is_scleronomic:
+        assert zero(s.energy_function - (s.kinetic_energy + s.potential))
+    # p = ∂L/∂q̇.
+    for p, v in zip(s.momenta, qd, strict=True):
+        assert zero(p - s.lagrangian.diff(v))
+
+
+def test_conserved_quantities_of_the_spherical_pendulum_and_the_cone():
+    s = cat.spherical_pendulum()
+    th, ph = s.coordinates
+    p = params(s)
+    assert s.cyclic_coordinates == (ph,)
+    assert zero(s.conserved_quantities["p_phi"] - p["m"] * p["l"] ** 2 * sp.sin(th) ** 2 * d(ph))
+    damped = cat.damped_pendulum()
+    assert damped.conserved_quantities == {}
+
+
+# --- exact solutions make the residuals vanish -----------------------------------------------
+
+
+def test_exact_solutions_satisfy_the_residuals():
+    A, w0, r0, Om, th0 = sp.symbols("A omega_0 r_0 Omega theta_0", positive=True)
+
+    def residuals_on(system, solution):
+        subs = {}
+        for c, f in solution.items():
+            subs[d(c, 2)] = f.diff(t, 2)
+            subs[d(c)] = f.diff(t)
+        out = []
+        for e in system.equations:
+            out.append(e.subs(subs).subs(solution))
+        return out
+
+    # Free fall.
+    s = cat.particle_in_gravity()
+    x, y, z = s.coordinates
+    g = params(s)["g"]
+    v = sp.symbols("v1:4")
+    sol = {x: 1 + v[0] * t, y: v[1] * t, z: 2 + v[2] * t - g * t**2 / 2}
+    assert all(zero(e) for e in residuals_on(s, sol))
+    # Spring about its shifted equilibrium.
+    s = cat.vertical_spring()
+    (zz,) = s.coordinates
+    p = params(s)
+    z_eq = -p["l0"] - p["m"] * p["g"] / p["k"]
+    sol = {zz: z_eq + A * sp.cos(sp.sqrt(p["k"] / p["m"]) * t)}
+    assert all(zero(e) for e in residuals_on(s, sol))
+    # Circular Kepler orbit, U = −k/r, Ω² = k/(m r0³).
+    k = sp.Symbol("k", positive=True)
+    r, phi = coordinates("r phi")
+    s = cat.central_force(potential=-k / r)
+    r, phi = s.coordinates
+    m = params(s)["m"]
+    sol = {r: r0 + 0 * t, phi: sp.sqrt(k / (m * r0**3)) * t}
+    assert all(zero(e) for e in residuals_on(s, sol))
+    # Conical pendulum: θ = θ0, φ = Ω t with Ω² = g / (l cos θ0).
+    s = cat.spherical_pendulum()
+    th, ph = s.coordinates
+    p = params(s)
+    sol = {th: th0 + 0 * t, ph: sp.sqrt(p["g"] / (p["l"] * sp.cos(th0))) * t}
+    assert all(zero(e) for e in residuals_on(s, sol))
+    # Bead at rest relative to the hoop at cos θ = g/(R ω²).
+    s = cat.bead_on_rotating_hoop()
+    (th,) = s.coordinates
+    p = params(s)
+    sol = {th: sp.acos(p["g"] / (p["R"] * p["omega"] ** 2)) + 0 * t}
+    assert all(zero(e) for e in residuals_on(s, sol))
