@@ -28,6 +28,8 @@ __all__ = [
     "PlainCoordinates",
     "tidy",
     "collect_parameters",
+    "is_zero",
+    "solve_jointly",
     "total_time_derivative",
     "lagrange_equations",
     "solve_accelerations",
@@ -161,7 +163,7 @@ def collect_parameters(expr, variables):
     return sp.Add(*[sp.factor(c) * shape for shape, c in groups.items()])
 
 
-def _is_zero(expr) -> bool:
+def is_zero(expr) -> bool:
     """Zero after the cheap rules; falls back to simplify only for small expressions."""
     expr = sp.sympify(expr)
     if expr == 0:
@@ -243,11 +245,11 @@ def linear_in_accelerations(equations, coords):
     return plain.unplain(M), plain.unplain(F)
 
 
-def _solve_jointly(M: sp.Matrix, F: sp.Matrix, coords) -> sp.Matrix:
+def solve_jointly(M: sp.Matrix, F: sp.Matrix, coords) -> sp.Matrix:
     """q̈ = M⁻¹ F, all components at once; a singular M is a clear error."""
     n = M.shape[0]
     for i in range(n):
-        if all(_is_zero(M[i, j]) for j in range(n)):
+        if all(is_zero(M[i, j]) for j in range(n)):
             raise SingularMassMatrixError(
                 f"the mass matrix is singular: coordinate {coords[i]} carries no kinetic "
                 "energy (its row of M is zero), so its acceleration is undetermined. "
@@ -255,7 +257,7 @@ def _solve_jointly(M: sp.Matrix, F: sp.Matrix, coords) -> sp.Matrix:
             )
     if n <= 3:
         det = sp.factor_terms(tidy(M.det(method="berkowitz")))
-        if _is_zero(det):
+        if is_zero(det):
             raise SingularMassMatrixError(
                 "the mass matrix is singular (det M = 0): the coordinates "
                 f"{', '.join(map(str, coords))} are not independent; drop one."
@@ -273,7 +275,7 @@ def solve_accelerations(equations, coords) -> dict:
     """
     coords = check_coordinates(coords)
     M, F = linear_in_accelerations(equations, coords)
-    acc = _solve_jointly(M, F, coords)
+    acc = solve_jointly(M, F, coords)
     return {c.diff(t, 2): acc[i] for i, c in enumerate(coords)}
 
 

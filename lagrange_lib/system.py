@@ -23,11 +23,11 @@ import sympy as sp
 from .coordinates import as_position, check_coordinates, t
 from .equations import (
     PlainCoordinates,
-    _is_zero,
-    _solve_jointly,
     collect_parameters,
+    is_zero,
     lagrange_equations,
     linear_in_accelerations,
+    solve_jointly,
     tidy,
 )
 from .errors import LagrangeTypeError, ParameterError, PositionError
@@ -37,7 +37,7 @@ __all__ = ["Particle", "System"]
 
 @dataclass(frozen=True)
 class Particle:
-    """A point mass m at the position r(q, t), a 2- or 3-component sympy Matrix."""
+    """A point mass m at r(q, t), its transformation relation in 2 or 3 components  (§2-1)."""
 
     mass: sp.Expr
     position: sp.Matrix
@@ -58,7 +58,7 @@ class Particle:
 
 
 class System:
-    """A mechanical system of point masses described by generalized coordinates.
+    """A mechanical system of point masses described by generalized coordinates  (§2-1 to §2-7).
 
     ``particles``: the :class:`Particle` s, whose positions are the transformation
     relations r_i(q, t). ``coordinates``: the generalized coordinates q_α (functions of
@@ -338,11 +338,11 @@ class System:
     @cached_property
     def _plain_accelerations(self) -> sp.Matrix:
         M, F = self._plain_equations_of_motion
-        return _solve_jointly(M, F, self.coordinates)
+        return solve_jointly(M, F, self.coordinates)
 
     @property
     def accelerations(self) -> dict:
-        """{q̈_α: expression}: M q̈ = F solved for all accelerations together."""
+        """{q̈_α: expression}: M q̈ = F solved for all accelerations together  (§2-3)."""
         acc = self._plain_accelerations
         return {c.diff(t, 2): self._plain.unplain(acc[i]) for i, c in enumerate(self.coordinates)}
 
@@ -369,7 +369,7 @@ class System:
 
     @cached_property
     def _explicitly_time_dependent(self) -> bool:
-        return not _is_zero(sp.diff(self._plain_lagrangian, t))
+        return not is_zero(sp.diff(self._plain_lagrangian, t))
 
     @cached_property
     def _cyclic(self) -> tuple:
@@ -377,7 +377,7 @@ class System:
         return tuple(
             c
             for c, q in zip(self.coordinates, self._plain.q, strict=True)
-            if _is_zero(sp.diff(L, q))
+            if is_zero(sp.diff(L, q))
         )
 
     @property
@@ -387,7 +387,7 @@ class System:
 
     @property
     def conserved_quantities(self) -> dict:
-        """{name: expression} of the first integrals the Lagrangian shows at once.
+        """{name: expression} of the first integrals the Lagrangian shows at once  (§2-4, §2-5).
 
         ``p_<q>`` for each cyclic coordinate q on which Φ does no work (Φ_q = 0), and
         ``h``, the energy function, when ∂L/∂t = 0 and there are no generalized forces.
@@ -396,9 +396,9 @@ class System:
         index = {c: i for i, c in enumerate(self.coordinates)}
         for c in self._cyclic:
             i = index[c]
-            if _is_zero(self._plain_generalized_forces[i]):
+            if is_zero(self._plain_generalized_forces[i]):
                 out[f"p_{c.func}"] = self.momenta[i]
-        no_forces = all(_is_zero(f) for f in self._plain_generalized_forces)
+        no_forces = all(is_zero(f) for f in self._plain_generalized_forces)
         if not self._explicitly_time_dependent and no_forces:
             out["h"] = self.energy_function
         return out
