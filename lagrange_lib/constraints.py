@@ -14,7 +14,7 @@ import numpy as np
 import sympy as sp
 from scipy.optimize import least_squares
 
-from .coordinates import t
+from .coordinates import as_expression, as_sequence, t
 from .errors import ConstraintError, LagrangeTypeError
 
 __all__ = [
@@ -32,7 +32,7 @@ def _as_expressions(constraints) -> list[sp.Expr]:
     if isinstance(constraints, sp.Basic | str):
         constraints = [constraints]
     out = []
-    for c in constraints:
+    for k, c in enumerate(as_sequence(constraints, "constraints")):
         if isinstance(c, str):
             raise LagrangeTypeError(
                 f"constraint {c!r} is a string; write it as a sympy expression or Eq, "
@@ -40,23 +40,22 @@ def _as_expressions(constraints) -> list[sp.Expr]:
             )
         if isinstance(c, sp.Equality):
             c = c.lhs - c.rhs
-        try:
-            c = sp.sympify(c)
-        except sp.SympifyError:
-            raise LagrangeTypeError(f"constraint {c!r} is not a sympy expression.") from None
-        if c is sp.true or c is sp.false or not isinstance(c, sp.Expr):
+        if c is sp.true or c is sp.false:
             raise ConstraintError(
-                f"constraint {c} is not an equation C = 0 (an Eq that sympy already "
-                "evaluated to True or False?); pass the expression C itself."
+                f"constraint {k} is {c}: an Eq that sympy already evaluated; "
+                "pass the expression C of C = 0 itself."
             )
+        c = as_expression(c, f"constraint {k}")
+        if c.has(sp.I):
+            raise ConstraintError(f"constraint {c} = 0 is complex; constraints are real equations.")
         out.append(c)
     return out
 
 
 def _as_variables(cartesian) -> list[sp.Expr]:
-    if isinstance(cartesian, sp.Basic):
+    if isinstance(cartesian, sp.Basic) and not isinstance(cartesian, sp.Tuple):
         cartesian = [cartesian]
-    variables = list(cartesian)
+    variables = as_sequence(cartesian, "the Cartesian coordinates")
     if not variables:
         raise ConstraintError("give the Cartesian coordinates x_1 … x_3N the constraints bind.")
     for v in variables:
@@ -65,8 +64,9 @@ def _as_variables(cartesian) -> list[sp.Expr]:
                 f"{v!r} is not a coordinate symbol; list the Cartesian coordinates as symbols "
                 "such as sympy.symbols('x y z')."
             )
-    if len(set(variables)) != len(variables):
-        raise ConstraintError("a Cartesian coordinate appears twice in the list; give each once.")
+    for v in variables:
+        if variables.count(v) > 1:
+            raise ConstraintError(f"coordinate {v} appears twice in the list; give each once.")
     return variables
 
 
@@ -269,29 +269,37 @@ def is_integrable(forms, variables) -> bool:
     >>> is_integrable([[y, -x]], [x, y])
     True
     """
-    if isinstance(variables, sp.Basic):
+    if isinstance(variables, sp.Basic) and not isinstance(variables, sp.Tuple):
         variables = [variables]
-    variables = list(variables)
-    if not variables or len(set(variables)) != len(variables):
-        raise ConstraintError("give the variables of the forms once each, e.g. [x, y, theta].")
+    variables = as_sequence(variables, "variables")
+    if not variables:
+        raise ConstraintError("give the variables of the forms, e.g. [x, y, theta].")
     for v in variables:
         if not isinstance(v, sp.Symbol):
             raise ConstraintError(f"{v!r} is not a plain symbol; Pfaffian forms use symbols.")
+    for v in variables:
+        if variables.count(v) > 1:
+            raise ConstraintError(f"variable {v} appears twice; give the variables once each.")
     if isinstance(forms, sp.MatrixBase):
         forms = forms.tolist()
-    forms = [list(f) for f in forms]
+    forms = as_sequence(forms, "forms")
     if not forms:
         raise ConstraintError("give at least one Pfaffian form (a list of coefficients).")
+    if not any(isinstance(f, list | tuple | sp.MatrixBase | sp.Tuple) for f in forms):
+        raise ConstraintError(
+            "forms is one flat list of coefficients; give a list of forms, one list of "
+            f"coefficients per constraint, e.g. [{list(forms)}]."
+        )
+    rows = []
     for k, f in enumerate(forms):
+        f = as_sequence(f, f"Pfaffian form {k}")
         if len(f) != len(variables):
             raise ConstraintError(
                 f"Pfaffian form {k} has {len(f)} coefficients for {len(variables)} variables "
                 f"({', '.join(map(str, variables))}); give one coefficient per variable."
             )
-        for c in f:
-            if isinstance(c, str):
-                raise LagrangeTypeError(f"coefficient {c!r} of form {k} is a string.")
-    A = sp.Matrix([[sp.sympify(c) for c in f] for f in forms])
+        rows.append([as_expression(c, f"coefficient {j} of form {k}") for j, c in enumerate(f)])
+    A = sp.Matrix(rows)
     if all(c == 0 for c in A):
         raise ConstraintError("every coefficient is zero: the forms constrain nothing.")
     directions = A.nullspace(simplify=True)

@@ -18,13 +18,15 @@ from collections.abc import Iterable
 
 import sympy as sp
 
-from .errors import CoordinateError, LagrangeTypeError, PositionError
+from .errors import CoordinateError, LagrangeError, LagrangeTypeError, PositionError
 
 #: The time symbol every coordinate depends on.
 t = sp.Symbol("t", real=True)
 
 __all__ = [
     "t",
+    "as_sequence",
+    "as_expression",
     "coordinates",
     "check_coordinates",
     "as_position",
@@ -35,6 +37,47 @@ __all__ = [
 ]
 
 
+def as_sequence(obj, what: str) -> list:
+    """obj as a list, or a LagrangeTypeError naming ``what`` (strings are not sequences here)."""
+    if isinstance(obj, str | bytes) or obj is None:
+        raise LagrangeTypeError(f"{what} must be a list, got {obj!r}.")
+    if isinstance(obj, sp.MatrixBase):
+        return list(obj)
+    if isinstance(obj, sp.Basic) and not isinstance(obj, sp.Tuple):
+        raise LagrangeTypeError(f"{what} must be a list, got the expression {obj}.")
+    try:
+        return list(obj)
+    except TypeError:
+        raise LagrangeTypeError(
+            f"{what} must be a list, got {type(obj).__name__} {obj!r}."
+        ) from None
+
+
+def as_expression(obj, what: str) -> sp.Expr:
+    """obj as a scalar sympy expression, or a library error naming ``what``.
+
+    Strings are refused (the library never parses text), and so are None, booleans,
+    relations, containers and undefined values (nan, zoo).
+    """
+    if isinstance(obj, str | bytes):
+        raise LagrangeTypeError(f"{what} is the string {obj!r}; pass a sympy expression.")
+    if obj is None or isinstance(obj, bool):
+        raise LagrangeTypeError(f"{what} must be a sympy expression or a number, got {obj!r}.")
+    if isinstance(obj, list | tuple | dict | set | sp.MatrixBase):
+        raise LagrangeTypeError(f"{what} must be a scalar expression, got {type(obj).__name__}.")
+    try:
+        expr = sp.sympify(obj, strict=True)
+    except Exception:  # noqa: BLE001 - sympify raises many kinds
+        raise LagrangeTypeError(f"{what} {obj!r} is not a sympy expression or number.") from None
+    if not isinstance(expr, sp.Expr):
+        raise LagrangeTypeError(
+            f"{what} must be a scalar expression, got {expr} ({type(expr).__name__})."
+        )
+    if expr.has(sp.nan, sp.zoo):
+        raise LagrangeError(f"{what} {expr} is undefined (contains nan or zoo).")
+    return expr
+
+
 def coordinates(names: str | Iterable[str]) -> tuple[sp.Function, ...]:
     """Generalized coordinates q_α(t) named by ``names``  (§2-1).
 
@@ -43,7 +86,10 @@ def coordinates(names: str | Iterable[str]) -> tuple[sp.Function, ...]:
     ``(phi,) = coordinates("phi")`` reads the same as the two-coordinate case.
     Coordinates are real functions of :data:`t`.
     """
-    split = names.replace(",", " ").split() if isinstance(names, str) else list(names)
+    if isinstance(names, str):
+        split = names.replace(",", " ").split()
+    else:
+        split = as_sequence(names, "coordinate names")
     if not split:
         raise CoordinateError("coordinates() needs at least one name, e.g. coordinates('q1 q2').")
     for name in split:
@@ -64,19 +110,14 @@ def check_coordinates(coords) -> tuple:
     Each must be an undefined function of :data:`t` alone (as made by
     :func:`coordinates`), and none may repeat.
     """
-    if isinstance(coords, sp.Basic):
+    if isinstance(coords, sp.Basic) and not isinstance(coords, sp.Tuple):
         coords = (coords,)
     if isinstance(coords, str):
         raise LagrangeTypeError(
             f"coordinates must be sympy functions of t, not the string {coords!r}; "
             f"make them with coordinates({coords!r})."
         )
-    try:
-        coords = tuple(coords)
-    except TypeError:
-        raise LagrangeTypeError(
-            f"coordinates must be a sequence of functions of t, got {type(coords).__name__}."
-        ) from None
+    coords = tuple(as_sequence(coords, "coordinates"))
     if not coords:
         raise CoordinateError("a system needs at least one generalized coordinate.")
     for q in coords:
@@ -86,10 +127,13 @@ def check_coordinates(coords) -> tuple:
                 "make coordinates with coordinates('q1 q2')."
             )
         if not (isinstance(q, sp.core.function.AppliedUndef) and q.args == (t,)):
-            raise CoordinateError(
-                f"coordinate {q} is not a function of t alone; "
-                f"write it as {sp.Function(str(q).split('(')[0])(t)}, e.g. with coordinates('{q}')."
-            )
+            if isinstance(q, sp.core.function.AppliedUndef):
+                hint = f"write it as {q.func}(t), e.g. with coordinates('{q.func}')"
+            elif isinstance(q, sp.Symbol):
+                hint = f"make it with coordinates('{q}')"
+            else:
+                hint = "make coordinates with coordinates('q1 q2')"
+            raise CoordinateError(f"coordinate {q} is not a function of t alone; {hint}.")
     seen = set()
     for q in coords:
         if q in seen:
@@ -99,27 +143,23 @@ def check_coordinates(coords) -> tuple:
 
 
 def as_position(position, *, what: str = "position") -> sp.Matrix:
-    """A position vector as a column ``sympy.Matrix`` of 2 or 3 Cartesian components."""
-    if isinstance(position, str):
+    """A position (or force) vector as a column Matrix of 2 or 3 scalar expressions."""
+    if isinstance(position, str | bytes) or position is None:
         raise LagrangeTypeError(
-            f"{what} must be a sympy Matrix of Cartesian components, not the string {position!r}."
+            f"{what} must be a sympy Matrix of Cartesian components, got {position!r}."
         )
-    try:
-        vector = sp.Matrix(position)
-    except (TypeError, ValueError, sp.SympifyError) as exc:
-        raise PositionError(
-            f"{what} {position!r} cannot be read as a vector of components: {exc}"
-        ) from None
-    if vector.shape[1] != 1:
-        vector = vector.T if vector.shape[0] == 1 else vector
-    if vector.shape[1] != 1 or vector.shape[0] not in (2, 3):
-        raise PositionError(
-            f"{what} must have 2 or 3 Cartesian components, got shape {vector.shape}."
-        )
-    for component in vector:
-        if not isinstance(component, sp.Expr) or isinstance(component, sp.MatrixBase):
-            raise PositionError(f"{what} component {component!r} is not a scalar expression.")
-    return vector
+    if isinstance(position, sp.MatrixBase):
+        if 1 not in position.shape:
+            raise PositionError(
+                f"{what} must be a column of 2 or 3 components, got shape {position.shape}."
+            )
+        entries = list(position)
+    else:
+        entries = as_sequence(position, what)
+    if len(entries) not in (2, 3):
+        raise PositionError(f"{what} must have 2 or 3 Cartesian components, got {len(entries)}.")
+    components = [as_expression(c, f"{what}: component {k}") for k, c in enumerate(entries)]
+    return sp.Matrix(components)
 
 
 def cartesian(x, y, z=None) -> sp.Matrix:

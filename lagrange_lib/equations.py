@@ -21,8 +21,8 @@ from functools import lru_cache
 import sympy as sp
 from sympy.simplify.fu import TR10i
 
-from .coordinates import as_position, check_coordinates, t
-from .errors import LagrangeError, LagrangeTypeError, PositionError, SingularMassMatrixError
+from .coordinates import as_expression, as_position, as_sequence, check_coordinates, t
+from .errors import LagrangeError, PositionError, SingularMassMatrixError
 
 __all__ = [
     "PlainCoordinates",
@@ -180,25 +180,13 @@ def is_zero(expr) -> bool:
 
 
 def _check_expression(expr, what: str):
-    if isinstance(expr, str):
-        raise LagrangeTypeError(f"{what} is the string {expr!r}; pass a sympy expression.")
-    try:
-        expr = sp.sympify(expr, strict=True)
-    except sp.SympifyError:
-        raise LagrangeTypeError(f"{what} {expr!r} is not a sympy expression.") from None
-    if not isinstance(expr, sp.Expr):
-        raise LagrangeTypeError(
-            f"{what} must be a scalar sympy expression, got {type(expr).__name__}."
-        )
-    return expr
+    return as_expression(expr, what)
 
 
 def _check_generalized_forces(forces, n: int, coords):
     if forces is None:
         return [sp.Integer(0)] * n
-    if isinstance(forces, sp.MatrixBase):
-        forces = list(forces)
-    forces = list(forces)
+    forces = as_sequence(forces, "forces")
     if len(forces) != n:
         raise LagrangeError(
             f"forces: give one generalized force per coordinate "
@@ -235,7 +223,9 @@ def lagrange_equations(L, coords, forces=None) -> list:
 def linear_in_accelerations(equations, coords):
     """(M, F) with the residuals E = M q̈ − F: M = ∂E/∂q̈, F = −E(q̈ = 0)."""
     plain = PlainCoordinates.of(coords)
-    eqs = [plain.plain(_check_expression(e, "equation")) for e in equations]
+    eqs = [
+        plain.plain(_check_expression(e, "equation")) for e in as_sequence(equations, "equations")
+    ]
     if len(eqs) != len(plain.q):
         raise LagrangeError(f"give one equation per coordinate ({len(plain.q)}), got {len(eqs)}.")
     M = sp.Matrix(eqs).jacobian(plain.qddot)
@@ -284,12 +274,13 @@ def solve_accelerations(equations, coords) -> dict:
 
 def _plain_or_functions(coords):
     """Coordinates may be plain symbols or functions of t; return (symbols, back-map)."""
-    if isinstance(coords, sp.Basic):
+    if isinstance(coords, sp.Basic) and not isinstance(coords, sp.Tuple):
         coords = (coords,)
-    coords = tuple(coords)
+    coords = tuple(as_sequence(coords, "coordinates"))
     if coords and all(isinstance(c, sp.Symbol) for c in coords):
-        if len(set(coords)) != len(coords):
-            raise LagrangeError("a coordinate appears twice; list each coordinate once.")
+        for c in coords:
+            if coords.count(c) > 1:
+                raise LagrangeError(f"coordinate {c} appears twice; list each coordinate once.")
         return coords, None
     plain = PlainCoordinates.of(coords)
     return plain.q, plain
@@ -333,15 +324,18 @@ def generalized_forces(forces, positions, coords) -> list:
         positions = [positions]
     if isinstance(forces, sp.MatrixBase):
         forces = [forces]
-    positions = [as_position(r, what=f"position of particle {i}") for i, r in enumerate(positions)]
-    forces = list(forces)
+    positions = [
+        as_position(r, what=f"position of particle {i}")
+        for i, r in enumerate(as_sequence(positions, "positions"))
+    ]
+    forces = as_sequence(forces, "forces")
     if len(forces) != len(positions):
         raise PositionError(
             f"forces: give one force vector per particle ({len(positions)}), got {len(forces)}."
         )
     forces = [
         sp.zeros(r.shape[0], 1)
-        if (isinstance(f, int | float | sp.Expr) and f == 0)
+        if (not isinstance(f, bool) and isinstance(f, int | float | sp.Expr) and f == 0)
         else as_position(f, what=f"force on particle {i}")
         for i, (f, r) in enumerate(zip(forces, positions, strict=True))
     ]

@@ -20,7 +20,7 @@ from functools import cached_property
 import numpy as np
 import sympy as sp
 
-from .coordinates import as_position, check_coordinates, t
+from .coordinates import as_expression, as_position, as_sequence, check_coordinates, t
 from .equations import (
     PlainCoordinates,
     collect_parameters,
@@ -47,12 +47,14 @@ class Particle:
             raise LagrangeTypeError(
                 f"mass {mass!r} is a string; use a sympy symbol or number, e.g. sympy.Symbol('m')."
             )
-        try:
-            mass = sp.sympify(mass)
-        except sp.SympifyError:
-            raise LagrangeTypeError(f"mass {mass!r} is not a number or sympy expression.") from None
-        if not isinstance(mass, sp.Expr) or mass.is_zero or mass.is_negative:
-            raise PositionError(f"mass {mass} must be a positive number or symbol.")
+        mass = as_expression(mass, "mass")
+        if (
+            mass.is_zero
+            or mass.is_negative
+            or mass.is_extended_real is False
+            or mass.has(sp.oo, -sp.oo, sp.I)
+        ):
+            raise PositionError(f"mass {mass} must be a positive, finite number or symbol.")
         object.__setattr__(self, "mass", mass)
         object.__setattr__(self, "position", as_position(position, what="particle position"))
 
@@ -69,7 +71,7 @@ class System:
     def __init__(self, particles, coordinates, potential=0, forces=None):
         if isinstance(particles, Particle):
             particles = [particles]
-        particles = tuple(particles)
+        particles = tuple(as_sequence(particles, "particles"))
         if not particles:
             raise PositionError("a system needs at least one Particle.")
         for p in particles:
@@ -86,7 +88,7 @@ class System:
         self.particles = particles
         self.coordinates = check_coordinates(coordinates)
         self.dimension = dims.pop()
-        self.potential = sp.sympify(potential)
+        self.potential = as_expression(potential, "potential")
         self._check_positions()
         self.forces = self._check_forces(forces)
 
@@ -97,6 +99,13 @@ class System:
                 for f in p.position.atoms(sp.core.function.AppliedUndef)
                 if f not in self.coordinates
             }
+            names = {str(c): c for c in self.coordinates}
+            twins = sorted(str(f) for f in stray if str(f) in names)
+            if twins:
+                raise PositionError(
+                    f"position of particle {i} uses {', '.join(twins)} with other assumptions "
+                    "than the coordinate of that name; make both with coordinates()."
+                )
             if stray:
                 names = ", ".join(sorted(map(str, stray)))
                 raise PositionError(
@@ -112,7 +121,7 @@ class System:
     def _check_forces(self, forces):
         if forces is None:
             return None
-        forces = list(forces)
+        forces = as_sequence(forces, "forces")
         if len(forces) != len(self.particles):
             raise PositionError(
                 f"forces: give one force vector per particle ({len(self.particles)}), "
@@ -120,7 +129,7 @@ class System:
             )
         out = []
         for i, f in enumerate(forces):
-            if isinstance(f, int | float | sp.Expr) and f == 0:
+            if not isinstance(f, bool) and isinstance(f, int | float | sp.Expr) and f == 0:
                 out.append(sp.zeros(self.dimension, 1))
                 continue
             vector = as_position(f, what=f"force on particle {i}")
@@ -413,8 +422,14 @@ class System:
         return tuple(sorted(free, key=str))
 
     def _numeric_parameters(self, parameters: Mapping) -> dict:
+        if parameters is None:
+            parameters = {}
+        if not isinstance(parameters, Mapping):
+            raise ParameterError(
+                f"parameters must be a dict of numbers keyed by name, got {parameters!r}."
+            )
         by_name = {}
-        for key, value in dict(parameters or {}).items():
+        for key, value in parameters.items():
             name = key if isinstance(key, str) else str(key)
             by_name[name] = value
         known = {str(p) for p in self.parameters}
@@ -432,7 +447,7 @@ class System:
                 )
             try:
                 v = float(by_name[str(p)])
-            except (TypeError, ValueError):
+            except (TypeError, ValueError, OverflowError):
                 raise ParameterError(
                     f"parameter {p} = {by_name[str(p)]!r} is not a number."
                 ) from None
@@ -456,7 +471,16 @@ class System:
         (N, dimension); or a batch of configurations, shape (k, n), giving (k, N, dimension).
         """
         values = self._numeric_parameters(parameters)
-        q = np.asarray(q, dtype=float)
+        try:
+            q = np.asarray(q, dtype=float)
+            time = float(time)
+        except (TypeError, ValueError, OverflowError):
+            raise ParameterError(
+                f"a configuration is {self.dof} number(s) (one per coordinate "
+                f"{', '.join(map(str, self.coordinates))}) and a time, got q={q!r}, time={time!r}."
+            ) from None
+        if not np.all(np.isfinite(q)) or not np.isfinite(time):
+            raise ParameterError(f"the configuration q={q.tolist()} at time {time} is not finite.")
         batch = q.ndim == 2
         if q.ndim not in (1, 2) or q.shape[-1] != self.dof:
             raise ParameterError(
