@@ -4,6 +4,7 @@ Every function returns a fresh :class:`~lagrange_lib.System`. Parameters are rea
 positive symbols (so that sympy knows √(l²) = l), named as in the text. In the plane
 pendulums the y axis points *down*, as in the source (x = l sin φ, y = l cos φ), so
 gravity's potential is U = −Σ m g y; elsewhere z (or y) points up and U = Σ m g z.
+Each system also carries a sketch for the figures (see :mod:`lagrange_lib.plotting`).
 """
 
 from __future__ import annotations
@@ -31,9 +32,20 @@ __all__ = [
     "particle_on_cone",
 ]
 
+_Y_DOWN = {"axes": (0, 1), "y_down": True}
+_XZ = {"axes": (0, 2)}
+
 
 def _positive(names: str):
     return sp.symbols(names, positive=True)
+
+
+def _chain(n: int):
+    sketch, previous = [("support", (0, 0))], (0, 0)
+    for i in range(n):
+        sketch.append(("rod", previous, i))
+        previous = i
+    return sketch
 
 
 def simple_pendulum() -> System:
@@ -44,7 +56,7 @@ def simple_pendulum() -> System:
     m, l, g = _positive("m l g")
     (phi,) = coordinates("phi")
     r = sp.Matrix([l * sp.sin(phi), l * sp.cos(phi)])
-    return System([Particle(m, r)], (phi,), potential=-m * g * r[1])
+    return System([Particle(m, r)], (phi,), potential=-m * g * r[1], sketch=_chain(1), view=_Y_DOWN)
 
 
 def double_pendulum() -> System:
@@ -57,7 +69,7 @@ def double_pendulum() -> System:
 
 def n_link_pendulum(n: int, names: str = "phi") -> System:
     """A chain of n masses m1…mn on rods l1…ln, angles phi1…phin from the downward vertical."""
-    if not isinstance(n, int) or n < 1:
+    if not isinstance(n, int) or isinstance(n, bool) or n < 1:
         raise ValueError(f"n_link_pendulum needs a positive integer number of links, got {n!r}.")
     masses = sp.symbols(f"m1:{n + 1}", positive=True)
     lengths = sp.symbols(f"l1:{n + 1}", positive=True)
@@ -68,7 +80,7 @@ def n_link_pendulum(n: int, names: str = "phi") -> System:
         r = r + sp.Matrix([l * sp.sin(a), l * sp.cos(a)])
         particles.append(Particle(m, r))
         potential -= m * g * r[1]
-    return System(particles, angles, potential=potential)
+    return System(particles, angles, potential=potential, sketch=_chain(n), view=_Y_DOWN)
 
 
 def damped_pendulum() -> System:
@@ -77,15 +89,24 @@ def damped_pendulum() -> System:
     (phi,) = coordinates("phi")
     r = sp.Matrix([l * sp.sin(phi), l * sp.cos(phi)])
     drag = -b * r.diff(t)
-    return System([Particle(m, r)], (phi,), potential=-m * g * r[1], forces=[drag])
+    return System(
+        [Particle(m, r)],
+        (phi,),
+        potential=-m * g * r[1],
+        forces=[drag],
+        sketch=_chain(1),
+        view=_Y_DOWN,
+    )
 
 
 def driven_support_pendulum() -> System:
     """A pendulum whose pivot is moved horizontally, x_P = a cos ωt (rheonomic)  (§2-7)."""
     m, l, g, a, w = _positive("m l g a omega")
     (phi,) = coordinates("phi")
-    r = sp.Matrix([a * sp.cos(w * t) + l * sp.sin(phi), l * sp.cos(phi)])
-    return System([Particle(m, r)], (phi,), potential=-m * g * r[1])
+    pivot = sp.Matrix([a * sp.cos(w * t), 0])
+    r = pivot + sp.Matrix([l * sp.sin(phi), l * sp.cos(phi)])
+    sketch = [("track", (-a, 0), (a, 0)), ("support", pivot), ("rod", pivot, 0)]
+    return System([Particle(m, r)], (phi,), potential=-m * g * r[1], sketch=sketch, view=_Y_DOWN)
 
 
 def pendulum_on_cart() -> System:
@@ -97,7 +118,10 @@ def pendulum_on_cart() -> System:
     x, theta = coordinates("x theta")
     cart = sp.Matrix([x, 0])
     bob = sp.Matrix([x + l * sp.sin(theta), -l * sp.cos(theta)])
-    return System([Particle(M, cart), Particle(m, bob)], (x, theta), potential=m * g * bob[1])
+    sketch = [("track", (-2 * l, 0), (2 * l, 0)), ("rod", 0, 1)]
+    return System(
+        [Particle(M, cart), Particle(m, bob)], (x, theta), potential=m * g * bob[1], sketch=sketch
+    )
 
 
 def spherical_pendulum() -> System:
@@ -110,7 +134,8 @@ def spherical_pendulum() -> System:
     r = sp.Matrix(
         [l * sp.sin(theta) * sp.cos(phi), l * sp.sin(theta) * sp.sin(phi), -l * sp.cos(theta)]
     )
-    return System([Particle(m, r)], (theta, phi), potential=m * g * r[2])
+    sketch = [("support", (0, 0, 0)), ("rod", (0, 0, 0), 0)]
+    return System([Particle(m, r)], (theta, phi), potential=m * g * r[2], sketch=sketch, view=_XZ)
 
 
 def bead_on_rotating_hoop() -> System:
@@ -118,20 +143,35 @@ def bead_on_rotating_hoop() -> System:
 
     θ from the bottom of the hoop: r = (R sin θ cos ωt, R sin θ sin ωt, −R cos θ).
     The constraint is rheonomic; the energy function h is conserved, E_c + U is not.
+    The figure shows the hoop in its own turning plane (ρ = R sin θ, z).
     """
     m, R, g, w = _positive("m R g omega")
     (theta,) = coordinates("theta")
     r = sp.Matrix(
-        [R * sp.sin(theta) * sp.cos(w * t), R * sp.sin(theta) * sp.sin(w * t), -R * sp.cos(theta)]
+        [
+            R * sp.sin(theta) * sp.cos(w * t),
+            R * sp.sin(theta) * sp.sin(w * t),
+            -R * sp.cos(theta),
+        ]
     )
-    return System([Particle(m, r)], (theta,), potential=m * g * r[2])
+    # Drawn in the turning plane: the bead at (R sin θ, −R cos θ) on a circle of radius R.
+    in_plane = sp.Matrix([R * sp.sin(theta), 0, -R * sp.cos(theta)])
+    sketch = [
+        ("circle", (0, 0, 0), R),
+        ("track", (0, 0, -1.3 * R), (0, 0, 1.3 * R)),
+        ("rod", (0, 0, 0), in_plane),
+    ]
+    view = {"axes": (0, 2), "positions": [in_plane]}
+    return System([Particle(m, r)], (theta,), potential=m * g * r[2], sketch=sketch, view=view)
 
 
 def particle_in_gravity() -> System:
     """A free particle of mass m in a uniform field, U = m g z (Application 1)."""
     m, g = _positive("m g")
     x, y, z = coordinates("x y z")
-    return System([Particle(m, sp.Matrix([x, y, z]))], (x, y, z), potential=m * g * z)
+    return System(
+        [Particle(m, sp.Matrix([x, y, z]))], (x, y, z), potential=m * g * z, sketch=[], view=_XZ
+    )
 
 
 def particle_in_spherical_coordinates(potential=None) -> System:
@@ -147,7 +187,7 @@ def central_force(potential=None) -> System:
     (m,) = _positive("m,")
     r, phi = coordinates("r phi")
     U = sp.Function("U")(r) if potential is None else potential
-    return System([Particle(m, polar(r, phi))], (r, phi), potential=U)
+    return System([Particle(m, polar(r, phi))], (r, phi), potential=U, sketch=[("support", (0, 0))])
 
 
 def vertical_spring() -> System:
@@ -159,7 +199,12 @@ def vertical_spring() -> System:
     m, g, k, l0 = _positive("m g k l0")
     (z,) = coordinates("z")
     U = m * g * z + k * (-z - l0) ** 2 / 2
-    return System([Particle(m, sp.Matrix([0, 0, z]))], (z,), potential=U)
+    sketch = [
+        ("track", (-0.3 * l0, 0, 0), (0.3 * l0, 0, 0)),
+        ("support", (0, 0, 0)),
+        ("spring", (0, 0, 0), 0),
+    ]
+    return System([Particle(m, sp.Matrix([0, 0, z]))], (z,), potential=U, sketch=sketch, view=_XZ)
 
 
 def two_body(potential=None) -> System:
@@ -174,10 +219,12 @@ def two_body(potential=None) -> System:
     rel = polar(r, phi)
     M = m1 + m2
     U = sp.Function("U")(r) if potential is None else potential
+    sketch = [("rope", 0, 1), ("support", R)]
     return System(
         [Particle(m1, R + m2 / M * rel), Particle(m2, R - m1 / M * rel)],
         (X, Y, r, phi),
         potential=U,
+        sketch=sketch,
     )
 
 
@@ -192,14 +239,28 @@ def atwood_machine(pulley_mass: bool = True) -> System:
     y1, y2 = coordinates("y1 y2")
     yB = c1 - y1
     y3 = c2 + 2 * yB - y2
-    # Horizontal places are fixed; only depths move.
-    bodies = [(m1, -1, y1), (m2, sp.Rational(3, 2), y2), (m3, sp.Rational(5, 2), y3)]
+    # Horizontal places are fixed (A of radius 1 at x = 0, B of radius 1/2 at x = 1);
+    # only depths move.
+    bodies = [(m1, -1, y1), (m2, sp.Rational(1, 2), y2), (m3, sp.Rational(3, 2), y3)]
+    pulley_B = sp.Matrix([1, yB])
     if pulley_mass:
         (M,) = _positive("M,")
-        bodies.append((M, 2, yB))
+        bodies.append((M, 1, yB))
     particles = [Particle(m, sp.Matrix([x, y])) for m, x, y in bodies]
     potential = -g * sp.Add(*[m * y for m, _, y in bodies])
-    return System(particles, (y1, y2), potential=potential)
+    sketch = [
+        ("support", (0, -1)),
+        ("rod", (0, -1), (0, 0)),
+        ("pulley", (0, 0), 1),
+        ("pulley", pulley_B, sp.Rational(1, 2)),
+        ("rope", (-1, 0), 0),
+        ("rope", (1, 0), pulley_B + sp.Matrix([0, 0])),
+        ("rope", pulley_B + sp.Matrix([-sp.Rational(1, 2), 0]), 1),
+        ("rope", pulley_B + sp.Matrix([sp.Rational(1, 2), 0]), 2),
+    ]
+    # The pulley's own mass is drawn as the pulley, not as a dot.
+    view = {"axes": (0, 1), "y_down": True, "hide": [3] if pulley_mass else []}
+    return System(particles, (y1, y2), potential=potential, sketch=sketch, view=view)
 
 
 def particle_on_cone() -> System:
@@ -208,4 +269,4 @@ def particle_on_cone() -> System:
     rho, phi = coordinates("rho phi")
     z = rho / sp.tan(alpha)
     r = sp.Matrix([rho * sp.cos(phi), rho * sp.sin(phi), z])
-    return System([Particle(m, r)], (rho, phi), potential=m * g * z)
+    return System([Particle(m, r)], (rho, phi), potential=m * g * z, view=_XZ)

@@ -30,7 +30,20 @@ from .equations import (
     solve_jointly,
     tidy,
 )
-from .errors import LagrangeTypeError, ParameterError, PositionError
+from .errors import LagrangeTypeError, ParameterError, PositionError, StateError
+from .numerics import (
+    DEFAULT_ATOL,
+    DEFAULT_METHOD,
+    DEFAULT_RTOL,
+    SOLVE_SYMBOLICALLY_UP_TO,
+    CodeModel,
+    Model,
+    Trajectory,
+    bind_parameters,
+    generate,
+)
+from .numerics import simulate as _simulate
+from .numerics import simulate_ensemble as _simulate_ensemble
 
 __all__ = ["Particle", "System"]
 
@@ -66,9 +79,14 @@ class System:
     relations r_i(q, t). ``coordinates``: the generalized coordinates q_α (functions of
     :data:`~lagrange_lib.t`). ``potential``: U(q, t). ``forces``: one Cartesian force
     vector per particle for the non-conservative part (or ``None``).
+
+    ``sketch`` and ``view`` only tell the figures how to draw the system (rods, springs,
+    pulleys; which Cartesian axes to show): see :mod:`lagrange_lib.plotting`.
     """
 
-    def __init__(self, particles, coordinates, potential=0, forces=None):
+    def __init__(self, particles, coordinates, potential=0, forces=None, *, sketch=None, view=None):
+        self.sketch = list(sketch) if sketch is not None else None
+        self.view = dict(view) if view is not None else None
         if isinstance(particles, Particle):
             particles = [particles]
         particles = tuple(as_sequence(particles, "particles"))
@@ -493,6 +511,127 @@ class System:
         out = np.stack([np.broadcast_to(np.asarray(c, dtype=float), (k,)) for c in flat], axis=-1)
         out = out.reshape(k, len(self.particles), self.dimension)
         return out if batch else out[0]
+
+    # --- numbers ---------------------------------------------------------------------------
+
+    @cached_property
+    def _code(self) -> CodeModel:
+        """The generated code of M q̈ = F, h, T, U, dh/dt and r_i; made once per system."""
+        P = self._plain
+        M, F = self._plain_equations_of_motion
+        solved = self._plain_accelerations if self.dof <= SOLVE_SYMBOLICALLY_UP_TO else None
+        # dh/dt on a motion = Σ Φ_α q̇_α − ∂L/∂t: integrated alongside, it balances h.
+        power = sp.Add(
+            *[f * v for f, v in zip(self._plain_generalized_forces, P.qdot, strict=True)]
+        ) - sp.diff(self._plain_lagrangian, t)
+        return generate(
+            M,
+            F,
+            P.q,
+            P.qdot,
+            self.parameters,
+            energy=self._plain_energy_function,
+            scale=(self._plain_kinetic, self._plain_potential),
+            power=None if is_zero(power) else power,
+            positions=self._plain_positions,
+            solved=solved,
+            names=[str(c.func) for c in self.coordinates],
+        )
+
+    def compile(self, parameters: Mapping) -> Model:
+        """A numeric model for ``scipy.integrate.solve_ivp``: ``rhs(t, y)``, ``energy``, positions.
+
+        ``parameters`` gives a number for every symbol of :attr:`parameters`, keyed by
+        symbol or by name. The code is generated once per system; compiling for new
+        values only binds them.
+
+        >>> from lagrange_lib.catalogue import simple_pendulum
+        >>> model = simple_pendulum().compile({"m": 1, "l": 1, "g": 9.81})
+        >>> model.rhs(0.0, [0.5, 0.0])
+        array([ 0.        , -4.70316...])
+        """
+        return self._code.bind(bind_parameters(self.parameters, parameters))
+
+    def initial_state(self, initial) -> np.ndarray:
+        """A flat state [q…, q̇…] from a sequence, or from a dict keyed by coordinate and velocity.
+
+        Dict keys are the coordinates (``phi`` or ``"phi"``) and velocities (``phi.diff(t)``
+        or ``"phi_dot"``); a velocity left out is zero, a coordinate left out is an error.
+        """
+        if isinstance(initial, Mapping):
+            names = [str(c.func) for c in self.coordinates]
+            given = {}
+            for key, value in initial.items():
+                if isinstance(key, str):
+                    name = key
+                elif isinstance(key, sp.Derivative) and key.expr in self.coordinates:
+                    name = f"{key.expr.func}_dot"
+                elif key in self.coordinates:
+                    name = str(key.func)
+                else:
+                    name = str(key)
+                given[name] = value
+            known = set(names) | {f"{n}_dot" for n in names}
+            unknown = sorted(set(given) - known)
+            if unknown:
+                raise StateError(
+                    f"unknown initial value(s) for {', '.join(unknown)}; the state is "
+                    f"{', '.join(names)} and {', '.join(n + '_dot' for n in names)}."
+                )
+            missing = [n for n in names if n not in given]
+            if missing:
+                raise StateError(f"no initial value for the coordinate(s) {', '.join(missing)}.")
+            flat = [given[n] for n in names] + [given.get(f"{n}_dot", 0.0) for n in names]
+        else:
+            if isinstance(initial, str) or initial is None:
+                raise StateError(
+                    f"initial must be a dict or a sequence of numbers, got {initial!r}."
+                )
+            flat = initial
+        try:
+            state = np.asarray(flat, dtype=float)
+        except (TypeError, ValueError, OverflowError):
+            raise StateError(f"the initial state {initial!r} is not made of numbers.") from None
+        if state.shape != (2 * self.dof,):
+            raise StateError(
+                f"an initial state holds {2 * self.dof} numbers "
+                f"({', '.join(map(str, self.coordinates))} and their velocities); "
+                f"got shape {state.shape}."
+            )
+        return state
+
+    def simulate(
+        self,
+        parameters: Mapping,
+        initial,
+        t_span,
+        t_eval=None,
+        method: str = DEFAULT_METHOD,
+        rtol: float = DEFAULT_RTOL,
+        atol: float = DEFAULT_ATOL,
+        **options,
+    ) -> Trajectory:
+        """Integrate the motion and return a :class:`~lagrange_lib.numerics.Trajectory`.
+
+        ``initial``: a flat sequence [q…, q̇…] or a dict (see :meth:`initial_state`).
+        The defaults (DOP853, rtol = atol = 1e-11) keep the energy drift of the double
+        pendulum below 1e-9 over 20 s; other ``solve_ivp`` options pass through.
+
+        >>> from lagrange_lib.catalogue import simple_pendulum
+        >>> p = simple_pendulum()
+        >>> (phi,) = p.coordinates
+        >>> run = p.simulate({"m": 1, "l": 1, "g": 9.81}, {phi: 0.3}, (0, 2))
+        >>> run.energy_drift < 1e-9
+        True
+        """
+        model = self.compile(parameters)
+        return _simulate(
+            model, self.initial_state(initial), t_span, t_eval, method, rtol, atol, **options
+        )
+
+    def simulate_ensemble(self, parameters: Mapping, initial, t_span, t_eval=None, **options):
+        """Integrate many initial states at once (shape (k, 2n)); returns (t, Y[k, 2n, m])."""
+        return _simulate_ensemble(self.compile(parameters), initial, t_span, t_eval, **options)
 
     def __repr__(self) -> str:
         return (

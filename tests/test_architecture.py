@@ -14,9 +14,9 @@ FLOORS = {
     "numerics": 2,
     "system": 3,
     "plotting": 4,
-    "widgets": 4,
     "catalogue": 4,
-    "checking": 4,
+    "widgets": 5,
+    "checking": 5,
 }
 
 

@@ -1,0 +1,241 @@
+"""Compiled models and simulations against closed forms, conservation laws and the work of Φ."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import sympy as sp
+from scipy.special import ellipk
+
+import lagrange_lib.numerics as numerics
+from lagrange_lib import (
+    ParameterError,
+    Particle,
+    SingularMassMatrixError,
+    StateError,
+    System,
+    coordinates,
+    t,
+)
+from lagrange_lib import catalogue as cat
+
+PENDULUM = {"m": 1.0, "l": 1.0, "g": 9.81}
+DOUBLE = {"m1": 1.0, "m2": 1.0, "l1": 1.0, "l2": 1.0, "g": 9.81}
+RNG = np.random.default_rng(3)
+
+
+def links(n):
+    return {
+        **{f"m{i}": 1.0 + 0.1 * i for i in range(1, n + 1)},
+        **{f"l{i}": 1.0 - 0.05 * i for i in range(1, n + 1)},
+        "g": 9.81,
+    }
+
+
+# --- compile ----------------------------------------------------------------------------
+
+
+def test_rhs_is_the_pendulum_equation_and_takes_names_or_symbols():
+    s = cat.simple_pendulum()
+    by_symbol = {p: PENDULUM[str(p)] for p in s.parameters}
+    for params in (PENDULUM, by_symbol):
+        model = s.compile(params)
+        dy = model.rhs(0.0, np.array([0.7, 0.2]))
+        assert isinstance(dy, np.ndarray) and dy.dtype == float and dy.shape == (2,)
+        assert np.allclose(dy, [0.2, -9.81 * np.sin(0.7)], rtol=1e-14)
+
+
+def test_rhs_agrees_with_the_symbolic_accelerations():
+    s = cat.double_pendulum()
+    model = s.compile(DOUBLE)
+    acc = s.accelerations
+    for _ in range(5):
+        y = RNG.uniform(-3, 3, 4)
+        subs = {p: DOUBLE[str(p)] for p in s.parameters}
+        subs.update({c.diff(t): v for c, v in zip(s.coordinates, y[2:], strict=True)})
+        at_q = dict(zip(s.coordinates, y[:2], strict=True))
+        expected = [float(acc[c.diff(t, 2)].subs(subs).subs(at_q)) for c in s.coordinates]
+        assert np.allclose(model.rhs(0.0, y)[2:], expected, rtol=1e-12, atol=1e-12)
+
+
+@pytest.mark.parametrize("n", [2, 5])
+def test_vectorised_rhs_equals_the_scalar_one(n):
+    s = cat.n_link_pendulum(n)
+    model = s.compile(links(n))
+    Y = RNG.uniform(-2, 2, (2 * n, 7))
+    many = model.rhs(0.0, Y)
+    assert many.shape == Y.shape
+    for k in range(Y.shape[1]):
+        assert np.allclose(many[:, k], model.rhs(0.0, Y[:, k]), rtol=1e-11, atol=1e-11)
+    assert model.code.solved is (n <= numerics.SOLVE_SYMBOLICALLY_UP_TO)
+
+
+def test_energy_and_positions_of_a_state():
+    s = cat.double_pendulum()
+    model = s.compile(DOUBLE)
+    y = np.array([0.4, -0.9, 1.1, 0.3])
+    subs = {p: DOUBLE[str(p)] for p in s.parameters}
+    subs.update({c.diff(t): v for c, v in zip(s.coordinates, y[2:], strict=True)})
+    h = float(s.energy_function.subs(subs).subs(dict(zip(s.coordinates, y[:2], strict=True))))
+    assert np.isclose(model.energy(y), h, rtol=1e-13)
+    assert np.allclose(model.positions(y), s.positions_at(DOUBLE, y[:2]), rtol=1e-13)
+
+
+def test_code_is_generated_once_per_system(monkeypatch):
+    calls = []
+    original = numerics.generate
+
+    def counting(*args, **kwargs):
+        calls.append(1)
+        return original(*args, **kwargs)
+
+    monkeypatch.setattr("lagrange_lib.system.generate", counting)
+    s = cat.double_pendulum()
+    a = s.compile(DOUBLE)
+    b = s.compile({**DOUBLE, "l2": 0.5})
+    assert len(calls) == 1 and a.code is b.code
+    y = [1.0, -0.5, 0.3, 0.0]
+    assert not np.allclose(a.rhs(0, y), b.rhs(0, y))
+
+
+def test_bad_parameters_are_named():
+    s = cat.simple_pendulum()
+    with pytest.raises(ParameterError, match="parameter g has no numeric value"):
+        s.compile({"m": 1, "l": 1})
+    with pytest.raises(ParameterError, match="parameter l = nan is not finite"):
+        s.compile({"m": 1, "l": float("nan"), "g": 9.81})
+    with pytest.raises(ParameterError, match="parameter m = inf is not finite"):
+        s.compile({"m": float("inf"), "l": 1, "g": 9.81})
+    with pytest.raises(ParameterError, match="unknown parameter.*k"):
+        s.compile({**PENDULUM, "k": 1})
+    with pytest.raises(ParameterError, match="'heavy' is not a number"):
+        s.compile({**PENDULUM, "m": "heavy"})
+    with pytest.raises(ParameterError, match="undefined function.*U"):
+        cat.central_force().compile({"m": 1})
+
+
+def test_a_singular_mass_matrix_is_refused_at_compile():
+    x, y = coordinates("x y")
+    s = System([Particle(1, sp.Matrix([x, 0]))], [x, y])
+    with pytest.raises(SingularMassMatrixError, match="y\\(t\\)"):
+        s.compile({})
+
+
+# --- simulate -----------------------------------------------------------------------------
+
+
+def test_spring_follows_its_closed_form():
+    s = cat.vertical_spring()
+    p = {"m": 0.5, "g": 9.81, "k": 20.0, "l0": 1.0}
+    z_eq = -p["l0"] - p["m"] * p["g"] / p["k"]
+    w = np.sqrt(p["k"] / p["m"])
+    A = 0.3
+    times = np.linspace(0, 10, 501)
+    run = s.simulate(p, [z_eq + A, 0.0], (0, 10), t_eval=times)
+    assert np.max(np.abs(run.q[0] - (z_eq + A * np.cos(w * times)))) < 1e-8
+    assert run.energy_drift < 1e-9
+
+
+def test_small_angle_pendulum_is_harmonic():
+    s = cat.simple_pendulum()
+    theta0 = 1e-3
+    times = np.linspace(0, 10, 401)
+    run = s.simulate(PENDULUM, {"phi": theta0}, (0, 10), t_eval=times)
+    w0 = np.sqrt(9.81)
+    # The anharmonic correction is of order θ0³.
+    assert np.max(np.abs(run.q[0] - theta0 * np.cos(w0 * times))) < 5 * theta0**3 * 10
+
+
+@pytest.mark.parametrize("theta0", [0.2, 1.0, 2.0, 3.0])
+def test_exact_pendulum_period_from_the_complete_elliptic_integral(theta0):
+    s = cat.simple_pendulum()
+    w0 = np.sqrt(9.81 / 1.0)
+    period = 4 * ellipk(np.sin(theta0 / 2) ** 2) / w0  # scipy's ellipk takes m = k²
+
+    def crossing(time, y):
+        return y[1]  # φ̇ = 0 at the turning points
+
+    crossing.direction = 1.0  # φ̇ goes from negative to positive: the far turning point
+    run = s.simulate(PENDULUM, [theta0, 0.0], (0, 3.2 * period), events=crossing)
+    turns = run.solution.t_events[0]
+    assert len(turns) >= 3
+    measured = np.diff(turns)
+    assert np.allclose(measured, period, rtol=1e-9)
+
+
+def test_double_pendulum_from_pi_over_2_conserves_energy_over_20_s():
+    s = cat.double_pendulum()
+    run = s.simulate(DOUBLE, [np.pi / 2, np.pi / 2, 0, 0], (0, 20))
+    assert run.energy_drift < 1e-9
+    assert run.characteristic_energy > 1
+    assert run.q.shape == (2, len(run.t)) and run.positions.shape == (len(run.t), 2, 2)
+
+
+def test_energy_changes_by_exactly_the_work_of_the_generalized_forces():
+    s = cat.damped_pendulum()
+    p = {**PENDULUM, "b": 0.4}
+    times = np.linspace(0, 8, 4001)
+    run = s.simulate(p, [2.0, 0.0], (0, 8), t_eval=times)
+    lost = run.energy[-1] - run.energy[0]
+    assert lost < -1.0  # damping took a real part of the energy
+    assert run.energy_drift < 1e-9  # h − h0 − W is integration error only
+    # Independently: W = ∫ Φ φ̇ dt with Φ = −b l² φ̇, by the trapezoid rule on the samples.
+    power = -p["b"] * p["l"] ** 2 * run.qdot[0] ** 2
+    work = np.concatenate([[0], np.cumsum((power[1:] + power[:-1]) / 2 * np.diff(times))])
+    assert np.allclose(run.work, work, atol=1e-5)
+    assert np.isclose(lost, work[-1], rtol=1e-5)
+
+
+def test_rheonomic_systems_keep_their_balance():
+    hoop = cat.bead_on_rotating_hoop().simulate(
+        {"m": 1, "R": 1, "g": 9.81, "omega": 5}, [0.5, 0], (0, 10)
+    )
+    assert hoop.energy_drift < 1e-9 and np.allclose(hoop.work, 0)
+    driven = cat.driven_support_pendulum().simulate(
+        {**PENDULUM, "a": 0.2, "omega": 3.0}, [0.5, 0], (0, 10)
+    )
+    assert np.ptp(driven.energy) > 0.1  # the moving support feeds and drains energy
+    assert driven.energy_drift < 1e-9  # … and h − W stays put
+
+
+def test_initial_state_forms():
+    s = cat.double_pendulum()
+    phi1, phi2 = s.coordinates
+    flat = s.initial_state([0.1, 0.2, 0.3, 0.4])
+    assert np.allclose(
+        s.initial_state({phi1: 0.1, phi2: 0.2, phi1.diff(t): 0.3, phi2.diff(t): 0.4}), flat
+    )
+    assert np.allclose(
+        s.initial_state({"phi1": 0.1, "phi2": 0.2, "phi1_dot": 0.3, "phi2_dot": 0.4}), flat
+    )
+    assert np.allclose(s.initial_state({"phi1": 0.1, "phi2": 0.2}), [0.1, 0.2, 0, 0])
+    with pytest.raises(StateError, match="phi2"):
+        s.initial_state({"phi1": 0.1})
+    with pytest.raises(StateError, match="unknown initial value.*psi"):
+        s.initial_state({"phi1": 0.1, "phi2": 0.2, "psi": 1})
+    with pytest.raises(StateError, match="holds 4 numbers"):
+        s.initial_state([0.1, 0.2])
+    with pytest.raises(StateError, match="not finite in phi2_dot"):
+        s.simulate(DOUBLE, [0.1, 0.2, 0.0, np.nan], (0, 1))
+    with pytest.raises(StateError, match="t_span"):
+        s.simulate(DOUBLE, [0.1, 0.2, 0, 0], (0, 0))
+
+
+def test_ensemble_equals_separate_runs():
+    s = cat.double_pendulum()
+    Y0 = np.column_stack([np.pi / 2 + RNG.uniform(-0.01, 0.01, (6, 2)), np.zeros((6, 2))])
+    times = np.linspace(0, 2, 41)
+    tt, Y = s.simulate_ensemble(DOUBLE, Y0, (0, 2), t_eval=times, rtol=1e-11, atol=1e-11)
+    assert Y.shape == (6, 4, 41)
+    for k in range(6):
+        one = s.simulate(DOUBLE, Y0[k], (0, 2), t_eval=times)
+        assert np.allclose(Y[k, :2], one.q, atol=1e-7)
+
+
+def test_resample_gives_the_same_motion():
+    s = cat.simple_pendulum()
+    run = s.simulate(PENDULUM, [1.0, 0], (0, 5))
+    times = np.linspace(0, 5, 11)
+    again = run.resample(times)
+    direct = s.simulate(PENDULUM, [1.0, 0], (0, 5), t_eval=times)
+    assert np.allclose(again.q, direct.q, atol=1e-9)

@@ -1,0 +1,141 @@
+"""Figures, animations within their byte budget, and the widget explorer's update path."""
+
+from __future__ import annotations
+
+import re
+
+import matplotlib as mpl
+import matplotlib.pyplot as plt
+import numpy as np
+import pytest
+
+import lagrange_lib.numerics as numerics
+from lagrange_lib import LagrangeError
+from lagrange_lib import catalogue as cat
+from lagrange_lib.plotting import (
+    AnimationTooLarge,
+    animate,
+    animation_html,
+    draw_configuration,
+    plot_energy,
+    plot_phase_portrait,
+    plot_time_series,
+)
+from lagrange_lib.widgets import explore
+
+mpl.use("Agg")
+DOUBLE = {"m1": 1.0, "m2": 1.0, "l1": 1.0, "l2": 0.8, "g": 9.81}
+
+
+@pytest.fixture(autouse=True)
+def close_figures():
+    yield
+    plt.close("all")
+
+
+def test_configuration_drawing_puts_the_masses_where_the_relations_do():
+    s = cat.double_pendulum()
+    ax = draw_configuration(s, DOUBLE, [0.5, 1.2])
+    masses = ax.collections[0].get_offsets()
+    assert np.allclose(masses, s.positions_at(DOUBLE, [0.5, 1.2]))
+    rods = [line for line in ax.lines if len(line.get_xdata()) == 2]
+    assert len(rods) == 2
+    assert ax.yaxis_inverted()  # y points down, as in the text
+
+
+@pytest.mark.parametrize(
+    ("make", "params", "q"),
+    [
+        (cat.vertical_spring, {"m": 1, "g": 9.81, "k": 10, "l0": 1}, [-1.4]),
+        (
+            cat.atwood_machine,
+            {"m1": 3, "m2": 1, "m3": 1.5, "M": 0.5, "g": 9.81, "c1": 3, "c2": 3},
+            [1.2, 2.5],
+        ),
+        (cat.bead_on_rotating_hoop, {"m": 1, "R": 1, "g": 9.81, "omega": 4}, [0.8]),
+        (cat.driven_support_pendulum, {"m": 1, "l": 1, "g": 9.81, "a": 0.3, "omega": 2}, [0.4]),
+        (cat.pendulum_on_cart, {"M": 2, "m": 1, "l": 1, "g": 9.81}, [0.3, 0.6]),
+        (cat.spherical_pendulum, {"m": 1, "l": 1, "g": 9.81}, [0.6, 0.3]),
+    ],
+)
+def test_every_sketch_draws(make, params, q):
+    s = make()
+    ax = draw_configuration(s, params, q)
+    kinds = {item[0] for item in s.sketch}
+    if "pulley" in kinds or "circle" in kinds:
+        assert ax.patches
+    if "spring" in kinds:
+        assert any(len(line.get_xdata()) > 10 for line in ax.lines)
+
+
+def test_time_series_phase_and_energy_plots_show_the_trajectory():
+    s = cat.double_pendulum()
+    run = s.simulate(DOUBLE, [1.0, 0.5, 0, 0], (0, 3), t_eval=np.linspace(0, 3, 61))
+    ax = plot_time_series(run)
+    assert np.allclose(ax.lines[1].get_ydata(), run.q[1])
+    ax = plot_phase_portrait(run, 0)
+    assert np.allclose(ax.lines[0].get_xdata(), run.q[0])
+    assert np.allclose(ax.lines[0].get_ydata(), run.qdot[0])
+    ax = plot_energy(run)
+    assert np.max(np.abs(ax.lines[0].get_ydata())) == pytest.approx(run.energy_drift, rel=1e-9)
+
+
+def test_animation_plays_frames_within_its_budget():
+    s = cat.double_pendulum()
+    run = s.simulate(DOUBLE, [np.pi / 2, np.pi / 2, 0, 0], (0, 4))
+    anim = animate(run, s, frames=40)
+    html = animation_html(anim)
+    assert len(re.findall(r"frames\[\d+\] = ", html)) == 40
+    assert len(html) < 2_000_000
+
+
+def test_animation_budget_and_embed_limit_are_never_exceeded_silently():
+    s = cat.simple_pendulum()
+    run = s.simulate({"m": 1, "l": 1, "g": 9.81}, [1.0, 0], (0, 2))
+    with pytest.raises(AnimationTooLarge, match="over the budget"):
+        animation_html(animate(run, s, frames=30), max_bytes=20_000)
+    with mpl.rc_context({"animation.embed_limit": 0.05}), pytest.raises(AnimationTooLarge):
+        animation_html(animate(run, s, frames=60))
+    with pytest.raises(LagrangeError, match="at least 2 frames"):
+        animate(run, s, frames=1)
+
+
+def test_explorer_moves_the_plot_data_when_a_slider_moves(monkeypatch):
+    s = cat.double_pendulum()
+    calls = []
+    original = numerics.generate
+
+    def counting(*args, **kwargs):
+        calls.append(1)
+        return original(*args, **kwargs)
+
+    monkeypatch.setattr("lagrange_lib.system.generate", counting)
+    ex = explore(s, DOUBLE, {"phi1": 1.0, "phi2": 0.5}, t_span=(0, 5))
+    assert set(ex.sliders) == {*DOUBLE, "phi1", "phi2"}
+    figure, line = ex.figure, ex.series_lines[0]
+    before = line.get_ydata().copy()
+    ex.sliders["phi1"].value = 1.4
+    after = line.get_ydata()
+    assert after[0] == pytest.approx(1.4) and not np.allclose(before, after)
+    assert ex.refreshes == 2 and ex.figure is figure and ex.series_lines[0] is line
+    ex.sliders["l2"].value = 0.5  # a parameter: re-bound, not re-derived
+    assert ex.trajectory.model.parameter_values["l2"] == 0.5
+    assert len(calls) == 1, "a slider move must not generate code again"
+    masses = ex.ax_config.collections[0].get_offsets()
+    final = ex.trajectory.positions[-1]
+    assert np.allclose(masses, final[:, :2])
+
+
+def test_explorer_groups_changes_and_checks_its_input():
+    s = cat.simple_pendulum()
+    ex = explore(s, {"m": 1, "l": 1, "g": 9.81}, {"phi": 0.5})
+    with ex.hold():
+        ex.sliders["phi"].value = 1.0
+        ex.sliders["l"].value = 2.0
+        ex.sliders["g"].value = 5.0
+    assert ex.refreshes == 2  # the first draw and one for the whole block
+    assert ex.sliders["phi"].continuous_update is False
+    with pytest.raises(LagrangeError, match="parameter g"):
+        explore(s, {"m": 1, "l": 1}, {"phi": 0.5})
+    with pytest.raises(LagrangeError, match="unknown initial value"):
+        explore(s, {"m": 1, "l": 1, "g": 9.81}, {"phi": 0.5, "psi": 1})
