@@ -26,6 +26,13 @@ from .plotting import ConfigurationDrawing, book_style, tex_name
 __all__ = ["Explorer", "explore", "slider_range"]
 
 
+def _in_kernel() -> bool:
+    from IPython import get_ipython
+
+    shell = get_ipython()
+    return shell is not None and getattr(shell, "kernel", None) is not None
+
+
 def slider_range(value: float, *, angle: bool = False) -> tuple[float, float, float]:
     """A (min, max, step) around a default value: ±π for angles, [v/4, 4v] for positive values."""
     if angle:
@@ -235,9 +242,10 @@ class Explorer:
         self._drawing.update(len(run.t) - 1)
         self.ax_config.set_title("configuration at the end (trace: path)")
         self.figure.canvas.draw()
-        with self.output:
-            self.output.clear_output(wait=True)
-            display(self.figure)
+        if _in_kernel():  # outside a notebook there is nothing to show the figure in
+            with self.output:
+                self.output.clear_output(wait=True)
+                display(self.figure)
         self.refreshes += 1
         self.last_refresh_seconds = time.perf_counter() - start
         self.status.value = (
