@@ -10,6 +10,7 @@ exclude_patterns:
   - tests
   - benchmarks
   - README.md
+  - "book/_static/**"
   - .ci
   - .pytest_cache
   - .ruff_cache
@@ -63,7 +64,6 @@ sphinx:
     - sphinx_exercise
     - sphinx_proof
     - sphinx.ext.autodoc
-    - sphinx.ext.napoleon
   config:
     # sympy output is shown as LaTeX (typeset by MathJax), not as images or plain text.
     nb_mime_priority_overrides:
@@ -74,5 +74,11 @@ sphinx:
     math_numfig: true
     math_eqref_format: "({number})"
     bibtex_reference_style: author_year
+    # The API page documents the library from its docstrings; the signatures stay plain.
+    autodoc_typehints: none
+    autodoc_member_order: bysource
     suppress_warnings: []
     nitpicky: true
+    # MathJax is vendored (book/_static/mathjax): the site loads nothing from other hosts.
+    html_static_path: ["book/_static"]
+    mathjax_path: mathjax/tex-svg-full.js

@@ -7,4 +7,6 @@ parts:
       - file: book/coordinates
   - caption: Reference
     chapters:
+      - file: book/notation
+      - file: book/api
       - file: book/bibliography

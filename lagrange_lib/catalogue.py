@@ -1,6 +1,6 @@
 """The systems the book uses, each built from its transformation relations.
 
-Every function returns a fresh :class:`~lagrange_lib.System`. Parameters are real,
+Every function returns a fresh :class:`~lagrange_lib.system.System`. Parameters are real,
 positive symbols (so that sympy knows √(l²) = l), named as in the text. In the plane
 pendulums the y axis points *down*, as in the source (x = l sin φ, y = l cos φ), so
 gravity's potential is U = −Σ m g y; elsewhere z (or y) points up and U = Σ m g z.
@@ -211,7 +211,7 @@ def two_body(potential=None) -> System:
     """Two masses m1, m2 in the plane: centre of mass (X, Y), relative polar coordinates (r, φ).
 
     r1 = R + m2/(m1 + m2) r, r2 = R − m1/(m1 + m2) r with r = r1 − r2 (Application 3);
-    U depends on |r1 − r2| = r only.
+    U depends on the distance r between the bodies only.
     """
     m1, m2 = _positive("m1 m2")
     X, Y, r, phi = coordinates("X Y r phi")

@@ -1,6 +1,6 @@
 """From equations to numbers: generated right-hand sides, integration, trajectories.
 
-This module knows nothing of :class:`~lagrange_lib.System`: it takes the equations
+This module knows nothing of :class:`~lagrange_lib.system.System`: it takes the equations
 of motion M(q, t) q̈ = F(q, q̇, t) as sympy matrices on plain symbols and turns them
 into Python code for ``scipy.integrate.solve_ivp``:
 

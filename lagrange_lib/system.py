@@ -77,7 +77,7 @@ class System:
 
     ``particles``: the :class:`Particle` s, whose positions are the transformation
     relations r_i(q, t). ``coordinates``: the generalized coordinates q_α (functions of
-    :data:`~lagrange_lib.t`). ``potential``: U(q, t). ``forces``: one Cartesian force
+    :data:`~lagrange_lib.coordinates.t`). ``potential``: U(q, t). ``forces``: one Cartesian force
     vector per particle for the non-conservative part (or ``None``).
 
     ``sketch`` and ``view`` only tell the figures how to draw the system (rods, springs,
