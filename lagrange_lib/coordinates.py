@@ -30,6 +30,7 @@ __all__ = [
     "coordinates",
     "check_coordinates",
     "as_position",
+    "dotted",
     "cartesian",
     "polar",
     "cylindrical",
@@ -160,6 +161,28 @@ def as_position(position, *, what: str = "position") -> sp.Matrix:
         raise PositionError(f"{what} must have 2 or 3 Cartesian components, got {len(entries)}.")
     components = [as_expression(c, f"{what}: component {k}") for k, c in enumerate(entries)]
     return sp.Matrix(components)
+
+
+def dotted(expr):
+    """expr as the text writes it: q for q(t), q̇ for dq/dt and q̈ for d²q/dt².
+
+    For display only (the symbols it puts in are new ones, named with LaTeX dots).
+
+    >>> from lagrange_lib import coordinates, t
+    >>> (phi,) = coordinates("phi")
+    >>> import sympy as sp
+    >>> print(sp.latex(dotted(phi.diff(t) ** 2 + phi.diff(t, 2))))
+    \\ddot{\\phi} + \\dot{\\phi}^{2}
+    """
+    expr = sp.sympify(expr)
+    functions = {f for f in expr.atoms(sp.core.function.AppliedUndef) if f.args == (t,)}
+    replace = {}
+    for f in functions:
+        name = sp.latex(sp.Symbol(str(f.func)))
+        replace[f.diff(t, 2)] = sp.Symbol(rf"\ddot{{{name}}}", real=True)
+        replace[f.diff(t)] = sp.Symbol(rf"\dot{{{name}}}", real=True)
+    out = expr.xreplace({k: v for k, v in replace.items() if expr.has(k)})
+    return out.xreplace({f: sp.Symbol(str(f.func), real=True) for f in functions})
 
 
 def cartesian(x, y, z=None) -> sp.Matrix:

@@ -350,8 +350,10 @@ def generalized_forces(forces, positions, coords) -> list:
         forces = [f.applyfunc(plain.plain) for f in forces]
     phi = []
     for a in symbols:
-        total = sp.Add(*[(f.T * r.diff(a))[0] for f, r in zip(forces, positions, strict=True)])
-        phi.append(total)
+        total = sp.Add(
+            *[tidy((f.T * r.diff(a))[0]) for f, r in zip(forces, positions, strict=True)]
+        )
+        phi.append(collect_parameters(total, symbols))
     return phi if plain is None else [plain.unplain(p) for p in phi]
 
 

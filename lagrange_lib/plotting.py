@@ -69,9 +69,19 @@ _RC = {
 
 @contextlib.contextmanager
 def book_style():
-    """The shared, clean style of the book's figures (white background, readable in dark mode)."""
-    with mpl.rc_context(_RC):
+    """The shared, clean style of the book's figures (white background, readable in dark mode).
+
+    Only the style keys are set and restored. (``matplotlib.rc_context`` would also restore
+    the backend and interactive mode, and in a notebook that stops later figures from
+    being shown.)
+    """
+    plt.get_backend()  # settle the backend before anything is changed
+    saved = {key: mpl.rcParams[key] for key in _RC}
+    mpl.rcParams.update(_RC)
+    try:
         yield
+    finally:
+        mpl.rcParams.update(saved)
 
 
 # --- evaluating a sketch -------------------------------------------------------------
@@ -153,25 +163,7 @@ class ConfigurationDrawing:
     def __init__(self, system, parameters, q, times, ax, labels=None, trace=False):
         self.system, self.ax = system, ax
         self.axes, self.y_down = _view(system)
-        self.points = _Points(system, parameters)
-        q = np.atleast_2d(np.asarray(q, dtype=float))
-        if q.shape[0] != system.dof:
-            q = q.T
-        self.q = q
-        self.times = np.broadcast_to(np.asarray(times, dtype=float), (q.shape[1],))
-        drawn = (getattr(system, "view", None) or {}).get("positions")
-        if drawn is not None:
-            # The view draws the particles somewhere else (a hoop in its own turning plane).
-            self.positions = np.stack([self.points(r, q, self.times, None) for r in drawn], axis=1)
-        elif system.is_scleronomic:
-            self.positions = system.positions_at(parameters, q.T)
-        else:
-            self.positions = np.stack(
-                [
-                    system.positions_at(parameters, qi, ti)
-                    for qi, ti in zip(q.T, self.times, strict=True)
-                ]
-            )
+        self._states(parameters, q, times)
         sketch = getattr(system, "sketch", None) or _default_sketch(system)
         self.items = []
         for item in sketch:
@@ -199,6 +191,37 @@ class ConfigurationDrawing:
                 self.trace_artists.append(line)
         self._frame_limits()
         self.update(0)
+
+    def _states(self, parameters, q, times):
+        system = self.system
+        self.points = _Points(system, parameters)
+        q = np.atleast_2d(np.asarray(q, dtype=float))
+        if q.shape[0] != system.dof:
+            q = q.T
+        self.q = q
+        self.times = np.broadcast_to(np.asarray(times, dtype=float), (q.shape[1],))
+        drawn = (getattr(system, "view", None) or {}).get("positions")
+        if drawn is not None:
+            # The view draws the particles somewhere else (a hoop in its own turning plane).
+            self.positions = np.stack([self.points(r, q, self.times, None) for r in drawn], axis=1)
+        elif system.is_scleronomic:
+            self.positions = system.positions_at(parameters, q.T)
+        else:
+            self.positions = np.stack(
+                [
+                    system.positions_at(parameters, qi, ti)
+                    for qi, ti in zip(q.T, self.times, strict=True)
+                ]
+            )
+
+    def set_states(self, parameters, q, times):
+        """Show new states (and parameter values) with the same artists; returns them."""
+        self._states(parameters, q, times)
+        for kind, args, artist in self.items:
+            if kind in ("pulley", "circle"):
+                artist.set_radius(self.points.scalar(args[1]))
+        self._frame_limits()
+        return self.update(0)
 
     def _xy(self, points):
         a, b = self.axes

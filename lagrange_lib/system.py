@@ -285,10 +285,9 @@ class System:
         if self.forces is None:
             return tuple(sp.Integer(0) for _ in self.coordinates)
         forces = [f.applyfunc(self._plain.plain) for f in self.forces]
+        pairs = list(zip(forces, self._plain_jacobians, strict=True))
         return tuple(
-            sp.Add(
-                *[(f.T * J[:, a])[0] for f, J in zip(forces, self._plain_jacobians, strict=True)]
-            )
+            collect_parameters(sp.Add(*[tidy((f.T * J[:, a])[0]) for f, J in pairs]), self._plain.q)
             for a in range(self.dof)
         )
 

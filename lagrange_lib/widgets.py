@@ -10,6 +10,7 @@ makes a new figure. Sliders report on release (``continuous_update=False``), and
 from __future__ import annotations
 
 import contextlib
+import io
 import math
 import time
 from collections.abc import Mapping
@@ -24,13 +25,6 @@ from .numerics import simulate
 from .plotting import ConfigurationDrawing, book_style, tex_name
 
 __all__ = ["Explorer", "explore", "slider_range"]
-
-
-def _in_kernel() -> bool:
-    from IPython import get_ipython
-
-    shell = get_ipython()
-    return shell is not None and getattr(shell, "kernel", None) is not None
 
 
 def slider_range(value: float, *, angle: bool = False) -> tuple[float, float, float]:
@@ -82,6 +76,7 @@ class Explorer:
         rtol: float = 1e-8,
         atol: float = 1e-8,
         figsize=(8.5, 3.6),
+        dpi: int = 80,
     ):
         self.system = system
         self.t_span = tuple(float(v) for v in t_span)
@@ -141,7 +136,9 @@ class Explorer:
         for slider in self.sliders.values():
             slider.observe(self._on_change, names="value")
         self.status = w.HTML()
-        self.output = w.Output()
+        # The figure is shown as a PNG in an Image widget: one draw per refresh, no flicker.
+        self.image = w.Image(format="png")
+        self.dpi = dpi
         self._compiled_for = None
         self._model = None
         with book_style():
@@ -159,7 +156,7 @@ class Explorer:
                     ]
                 ),
                 self.status,
-                self.output,
+                self.image,
             ]
         )
         self.refresh()
@@ -235,17 +232,16 @@ class Explorer:
         ax = self.ax_series
         ax.relim()
         ax.autoscale_view()
-        self.ax_config.clear()
-        self._drawing = ConfigurationDrawing(
-            self.system, self.parameters, run.q, run.t, self.ax_config, trace=True
-        )
+        if self._drawing is None:
+            self._drawing = ConfigurationDrawing(
+                self.system, self.parameters, run.q, run.t, self.ax_config, trace=True
+            )
+        else:
+            self._drawing.set_states(self.parameters, run.q, run.t)
         self._drawing.update(len(run.t) - 1)
-        self.ax_config.set_title("configuration at the end (trace: path)")
-        self.figure.canvas.draw()
-        if _in_kernel():  # outside a notebook there is nothing to show the figure in
-            with self.output:
-                self.output.clear_output(wait=True)
-                display(self.figure)
+        buffer = io.BytesIO()
+        self.figure.savefig(buffer, format="png", dpi=self.dpi)
+        self.image.value = buffer.getvalue()
         self.refreshes += 1
         self.last_refresh_seconds = time.perf_counter() - start
         self.status.value = (
