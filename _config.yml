@@ -11,6 +11,7 @@ exclude_patterns:
   - benchmarks
   - README.md
   - "book/_static/**"
+  - "book/_ext/**"
   - .ci
   - .pytest_cache
   - .ruff_cache
@@ -44,22 +45,29 @@ bibtex_bibfiles:
 
 html:
   home_page_in_navbar: true
+  favicon: book/_static/favicon.png
+  # Download buttons (.ipynb and source) are on by default. Once the book has a public
+  # repository, set repository.url below and switch these on; launch buttons then appear
+  # as soon as binderhub_url (or jupyterhub_url, colab_url) is set.
   use_repository_button: false
   use_issues_button: false
   use_edit_page_button: false
 
 launch_buttons:
   notebook_interface: jupyterlab
-  binderhub_url: ""
+  binderhub_url: ""  # e.g. https://mybinder.org, once repository.url is public
+  jupyterhub_url: ""
   colab_url: ""
   thebe: false
 
 repository:
-  url: ""
+  url: ""  # the public repository of the book, e.g. https://github.com/<owner>/<repo>
   path_to_book: ""
   branch: main
 
 sphinx:
+  local_extensions:
+    site_fixes: book/_ext
   extra_extensions:
     - sphinx_exercise
     - sphinx_proof
@@ -81,4 +89,10 @@ sphinx:
     nitpicky: true
     # MathJax is vendored (book/_static/mathjax): the site loads nothing from other hosts.
     html_static_path: ["book/_static"]
+    html_css_files: ["custom.css"]
+    html_context:
+      default_mode: auto
     mathjax_path: mathjax/tex-svg-full.js
+    # Widgets run live in JupyterLab; the static site shows figures and animations instead
+    # and loads no widget JavaScript from other hosts.
+    nb_ipywidgets_js: {}
