@@ -12,12 +12,13 @@ HOST ?= 127.0.0.1
 PORT ?= 8000
 JB_FLAGS := --builder html --all -W -n --keep-going
 
-.PHONY: help venv book student test lint serve clean lock
+.PHONY: help venv book student test lint serve clean lock browser
 
 help:
 	@echo "make book     build the course website into _build/html (executes every notebook)"
-	@echo "make student  build the student edition (no solutions) into _build/student/html"
+	@echo "make student  build the student edition (no solutions) into _build/student/_build/html"
 	@echo "make test     run the library tests, nbval over every notebook and the site tests"
+	@echo "              (installs Debian's chromium for the browser tests if it is missing)"
 	@echo "make serve    preview _build/html on http://$(HOST):$(PORT)/"
 	@echo "make lint     ruff over the library, tests, benchmarks and notebooks"
 	@echo "make lock     re-resolve requirements.lock after editing pyproject.toml"
@@ -36,7 +37,35 @@ book: $(STAMP)
 	$(BIN)/jupyter-book build . $(JB_FLAGS)
 	@echo "Open _build/html/index.html"
 
-test: $(STAMP)
+# The student edition: the same pages with every solution removed (sphinx-exercise's
+# hide_solutions), built from a copy of _config.yml that shares the execution cache.
+define STUDENT_CONFIG
+import pathlib, yaml
+config = yaml.safe_load(open("_config.yml"))
+config["title"] += " (student edition)"
+config["sphinx"]["config"]["hide_solutions"] = True
+config["execute"]["cache"] = str(pathlib.Path("_build/.jupyter_cache").resolve())
+pathlib.Path("_build").mkdir(exist_ok=True)
+yaml.safe_dump(config, open("_build/student_config.yml", "w"), sort_keys=False)
+endef
+export STUDENT_CONFIG
+
+student: $(STAMP)
+	$(BIN)/python -c "$$STUDENT_CONFIG"
+	$(BIN)/jupyter-book build . --config _build/student_config.yml --path-output _build/student $(JB_FLAGS)
+	@echo "Open _build/student/_build/html/index.html"
+
+# The site and JupyterLab tests drive Debian's chromium; install it when it is missing.
+browser:
+	@command -v chromium >/dev/null 2>&1 || { \
+	  if [ "$$(id -u)" = 0 ]; then \
+	    echo "Installing Debian's chromium for the browser tests"; \
+	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null; \
+	  else \
+	    echo "The browser tests need Debian's chromium: sudo apt-get install chromium"; exit 1; \
+	  fi; }
+
+test: $(STAMP) browser
 	$(BIN)/python -m pytest
 
 lint: $(STAMP)
