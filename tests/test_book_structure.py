@@ -36,7 +36,9 @@ def book_pages() -> list[Path]:
     return sorted(
         p
         for p in BOOK.rglob("*")
-        if p.suffix in PAGE_SUFFIXES and ".ipynb_checkpoints" not in p.parts
+        if p.suffix in PAGE_SUFFIXES
+        and ".ipynb_checkpoints" not in p.parts
+        and not {"_static", "_ext"} & set(p.relative_to(BOOK).parts)
     )
 
 
