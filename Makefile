@@ -45,6 +45,11 @@ config = yaml.safe_load(open("_config.yml"))
 config["title"] += " (student edition)"
 config["sphinx"]["config"]["hide_solutions"] = True
 config["execute"]["cache"] = str(pathlib.Path("_build/.jupyter_cache").resolve())
+# Paths that Jupyter Book reads relative to the configuration file.
+config["sphinx"]["local_extensions"] = {
+    name: str(pathlib.Path(path).resolve())
+    for name, path in config["sphinx"]["local_extensions"].items()
+}
 pathlib.Path("_build").mkdir(exist_ok=True)
 yaml.safe_dump(config, open("_build/student_config.yml", "w"), sort_keys=False)
 endef

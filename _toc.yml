@@ -1,5 +1,5 @@
 # Table of contents: one entry per section of the source chapter, in its order,
-# then the applications, the interactive notebooks and the reference pages.
+# then the applications and exercises, the interactive notebooks and the reference pages.
 format: jb-book
 root: book/intro
 parts:
@@ -11,6 +11,32 @@ parts:
       - file: book/lagrange_equations
       - file: book/metric_tensor
       - file: book/constraints
+  - caption: Applications and exercises
+    chapters:
+      - file: book/applications/index
+        sections:
+          - file: book/applications/gravity
+          - file: book/applications/spring
+          - file: book/applications/two_body
+          - file: book/applications/atwood
+      - file: book/applications/exercises
+        sections:
+          - file: book/applications/exercises_moving_support
+          - file: book/applications/exercises_hoop
+          - file: book/applications/exercises_cart
+          - file: book/applications/exercises_spherical
+          - file: book/applications/exercises_cone
+          - file: book/applications/exercises_nonholonomic
+  - caption: Interactive notebooks
+    chapters:
+      - file: book/interactive/index
+        sections:
+          - file: book/interactive/pendulum
+          - file: book/interactive/double_pendulum
+          - file: book/interactive/spring
+          - file: book/interactive/two_body
+          - file: book/interactive/atwood
+          - file: book/interactive/hoop
   - caption: Reference
     chapters:
       - file: book/errata
