@@ -158,8 +158,11 @@ def _where(answer, correct, system) -> tuple[str, dict]:
             differing[label] = diff
     if not differing:
         return "the terms agree one by one but not in total (check signs and factors).", {}
-    parts = [f"the {label} terms are off by {sp.sstr(d)}" for label, d in differing.items()]
-    return "; ".join(parts) + ".", differing
+    # Say where, not what: the differences themselves would give the answer away. They
+    # stay in the verdict's details for an instructor.
+    labels = list(differing)
+    where = ", ".join(f"the {label} terms" for label in labels)
+    return f"look again at {where}: they differ from the correct ones.", differing
 
 
 def check_equation(answer, system, coordinate) -> Verdict:
