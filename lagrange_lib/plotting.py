@@ -423,6 +423,7 @@ def animate(
         if title:
             ax.set_title(title)
         clock = ax.text(0.02, 0.96, "", transform=ax.transAxes, va="top", fontsize=8)
+        fig.tight_layout()  # small figures keep their axis labels
 
         def frame(i):
             clock.set_text(f"t = {times[i]:.2f}")

@@ -73,10 +73,10 @@ class Explorer:
         t_span=(0.0, 10.0),
         *,
         samples: int = 400,
-        rtol: float = 1e-8,
-        atol: float = 1e-8,
+        rtol: float = 1e-7,
+        atol: float = 1e-7,
         figsize=(8.5, 3.6),
-        dpi: int = 80,
+        dpi: int = 72,
     ):
         self.system = system
         self.t_span = tuple(float(v) for v in t_span)
