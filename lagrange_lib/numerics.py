@@ -542,8 +542,12 @@ def simulate_ensemble(
 
 def bind_parameters(parameters: Sequence[sp.Symbol], values: Mapping | None) -> list[float]:
     """Numeric values in the order of ``parameters``, from a dict keyed by symbol or name."""
+    if values is None:
+        values = {}
+    if not isinstance(values, Mapping):
+        raise ParameterError(f"parameters must be a dict of numbers keyed by name, got {values!r}.")
     given = {}
-    for key, value in dict(values or {}).items():
+    for key, value in values.items():
         name = key if isinstance(key, str) else str(key)
         if name in given:
             raise ParameterError(f"parameter {name} is given twice.")
@@ -563,7 +567,7 @@ def bind_parameters(parameters: Sequence[sp.Symbol], values: Mapping | None) -> 
             )
         try:
             v = float(given[name])
-        except (TypeError, ValueError):
+        except (TypeError, ValueError, OverflowError):
             raise ParameterError(f"parameter {name} = {given[name]!r} is not a number.") from None
         if not math.isfinite(v):
             raise ParameterError(f"parameter {name} = {v} is not finite.")

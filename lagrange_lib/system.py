@@ -439,39 +439,9 @@ class System:
         return tuple(sorted(free, key=str))
 
     def _numeric_parameters(self, parameters: Mapping) -> dict:
-        if parameters is None:
-            parameters = {}
-        if not isinstance(parameters, Mapping):
-            raise ParameterError(
-                f"parameters must be a dict of numbers keyed by name, got {parameters!r}."
-            )
-        by_name = {}
-        for key, value in parameters.items():
-            name = key if isinstance(key, str) else str(key)
-            by_name[name] = value
-        known = {str(p) for p in self.parameters}
-        unknown = sorted(set(by_name) - known)
-        if unknown:
-            raise ParameterError(
-                f"unknown parameter(s) {', '.join(unknown)}; this system's parameters are "
-                f"{', '.join(sorted(known)) or 'none'}."
-            )
-        values = {}
-        for p in self.parameters:
-            if str(p) not in by_name:
-                raise ParameterError(
-                    f"parameter {p} has no numeric value; pass it, e.g. {{'{p}': 1.0}}."
-                )
-            try:
-                v = float(by_name[str(p)])
-            except (TypeError, ValueError, OverflowError):
-                raise ParameterError(
-                    f"parameter {p} = {by_name[str(p)]!r} is not a number."
-                ) from None
-            if not np.isfinite(v):
-                raise ParameterError(f"parameter {p} = {v} is not finite.")
-            values[p] = v
-        return values
+        """{symbol: float} for every parameter, validated by ``numerics.bind_parameters``."""
+        values = bind_parameters(self.parameters, parameters)
+        return dict(zip(self.parameters, values, strict=True))
 
     @cached_property
     def _position_function(self):

@@ -54,6 +54,19 @@ def _spec(name, spec, *, angle=False):
     return value, lo, hi, step
 
 
+def _slider(name, value, lo, hi, step):
+    """A slider that reports on release (the explorer's debounce)."""
+    return w.FloatSlider(
+        value=value,
+        min=lo,
+        max=hi,
+        step=step,
+        description=name,
+        continuous_update=False,
+        readout_format=".3g",
+    )
+
+
 _ANGLES = ("phi", "theta", "psi", "alpha", "varphi", "chi")
 
 
@@ -95,16 +108,7 @@ class Explorer:
                 raise LagrangeError(f"explore: give a value for the parameter {key}.")
         for key, spec in parameters.items():
             name = str(key)
-            value, lo, hi, step = _spec(name, spec)
-            self.parameter_sliders[name] = w.FloatSlider(
-                value=value,
-                min=lo,
-                max=hi,
-                step=step,
-                description=name,
-                continuous_update=False,
-                readout_format=".3g",
-            )
+            self.parameter_sliders[name] = _slider(name, *_spec(name, spec))
         initial = {
             str(k.func) if hasattr(k, "func") and k in system.coordinates else str(k): v
             for k, v in initial.items()
@@ -122,16 +126,7 @@ class Explorer:
                     raise LagrangeError(f"explore: give an initial value for {name}.")
                 continue
             is_angle = name.rstrip("0123456789").startswith(_ANGLES) and not name.endswith("_dot")
-            value, lo, hi, step = _spec(name, initial[name], angle=is_angle)
-            self.initial_sliders[name] = w.FloatSlider(
-                value=value,
-                min=lo,
-                max=hi,
-                step=step,
-                description=name,
-                continuous_update=False,
-                readout_format=".3g",
-            )
+            self.initial_sliders[name] = _slider(name, *_spec(name, initial[name], angle=is_angle))
         self._fixed_initial = {n: 0.0 for n in self.state_names if n not in self.initial_sliders}
         for slider in self.sliders.values():
             slider.observe(self._on_change, names="value")
