@@ -437,6 +437,28 @@ def animate(
     return anim
 
 
+#: matplotlib's player loads Font Awesome 4 from a CDN for its button icons; the book's
+#: pages load nothing from other hosts, so the buttons carry plain symbols instead.
+_PLAYER_ICONS = {
+    "minus": "−",
+    "plus": "+",
+    "fast-backward": "⏮",
+    "step-backward": "⏪",
+    "play fa-flip-horizontal": "◀",
+    "pause": "⏸",
+    "play": "▶",
+    "step-forward": "⏩",
+    "fast-forward": "⏭",
+}
+
+
+def _offline(html: str) -> str:
+    html = re.sub(r"<link[^>]+font-awesome[^>]*>", "", html)
+    for icon, symbol in _PLAYER_ICONS.items():
+        html = html.replace(f'<i class="fa fa-{icon}"></i>', symbol)
+    return html
+
+
 def animation_html(anim, max_bytes: int = 2_000_000) -> str:
     """The animation as self-contained HTML/JavaScript (``to_jshtml``), within a byte budget.
 
@@ -444,7 +466,7 @@ def animation_html(anim, max_bytes: int = 2_000_000) -> str:
     when ``animation.embed_limit`` is reached, or when the page would exceed ``max_bytes``.
     """
     limit = float(mpl.rcParams["animation.embed_limit"]) * 1024 * 1024
-    html = anim.to_jshtml(default_mode="loop")
+    html = _offline(anim.to_jshtml(default_mode="loop"))
     expected = getattr(anim, "_lagrange_frames", None)
     if expected is not None:
         found = len(re.findall(r"frames\[\d+\] = ", html))

@@ -87,6 +87,7 @@ def test_animation_plays_frames_within_its_budget():
     html = animation_html(anim)
     assert len(re.findall(r"frames\[\d+\] = ", html)) == 40
     assert len(html) < 2_000_000
+    assert "font-awesome" not in html and "https://" not in html  # nothing from other hosts
 
 
 def test_animation_budget_and_embed_limit_are_never_exceeded_silently():

@@ -159,6 +159,11 @@ def test_animations_play(site):
         ):
             continue
         page, _ = visit(b, base, path)
+        # Animations inside a folded solution are shown by opening it.
+        toggles = page.locator(".toggle-button")
+        for i in range(toggles.count()):
+            if toggles.nth(i).is_visible():
+                toggles.nth(i).click()
         images = page.locator("img[id^='_anim_img']")
         for i in range(images.count()):
             img = images.nth(i)
