@@ -40,3 +40,19 @@ def built_site() -> Path:
     html = ROOT / "_build" / "html"
     assert (html / "index.html").is_file()
     return html
+
+
+@pytest.fixture
+def generate_calls(monkeypatch) -> list:
+    """Counts code generations of System models: one entry per call of numerics.generate."""
+    import lagrange_lib.numerics as numerics
+
+    calls = []
+    original = numerics.generate
+
+    def counting(*args, **kwargs):
+        calls.append(1)
+        return original(*args, **kwargs)
+
+    monkeypatch.setattr("lagrange_lib.system.generate", counting)
+    return calls

@@ -81,15 +81,8 @@ def test_energy_and_positions_of_a_state():
     assert np.allclose(model.positions(y), s.positions_at(DOUBLE, y[:2]), rtol=1e-13)
 
 
-def test_code_is_generated_once_per_system(monkeypatch):
-    calls = []
-    original = numerics.generate
-
-    def counting(*args, **kwargs):
-        calls.append(1)
-        return original(*args, **kwargs)
-
-    monkeypatch.setattr("lagrange_lib.system.generate", counting)
+def test_code_is_generated_once_per_system(generate_calls):
+    calls = generate_calls
     s = cat.double_pendulum()
     a = s.compile(DOUBLE)
     b = s.compile({**DOUBLE, "l2": 0.5})

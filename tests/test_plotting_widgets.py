@@ -9,7 +9,6 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 
-import lagrange_lib.numerics as numerics
 from lagrange_lib import LagrangeError
 from lagrange_lib import catalogue as cat
 from lagrange_lib.plotting import (
@@ -101,16 +100,9 @@ def test_animation_budget_and_embed_limit_are_never_exceeded_silently():
         animate(run, s, frames=1)
 
 
-def test_explorer_moves_the_plot_data_when_a_slider_moves(monkeypatch):
+def test_explorer_moves_the_plot_data_when_a_slider_moves(generate_calls):
     s = cat.double_pendulum()
-    calls = []
-    original = numerics.generate
-
-    def counting(*args, **kwargs):
-        calls.append(1)
-        return original(*args, **kwargs)
-
-    monkeypatch.setattr("lagrange_lib.system.generate", counting)
+    calls = generate_calls
     ex = explore(s, DOUBLE, {"phi1": 1.0, "phi2": 0.5}, t_span=(0, 5))
     assert set(ex.sliders) == {*DOUBLE, "phi1", "phi2"}
     figure, line = ex.figure, ex.series_lines[0]
