@@ -72,6 +72,7 @@ sphinx:
     - sphinx_exercise
     - sphinx_proof
     - sphinx.ext.autodoc
+    - sphinx.ext.napoleon
   config:
     # sympy output is shown as LaTeX (typeset by MathJax), not as images or plain text.
     nb_mime_priority_overrides:
@@ -84,6 +85,13 @@ sphinx:
     bibtex_reference_style: author_year
     # The API page documents the library from its docstrings; the signatures stay plain.
     autodoc_typehints: none
+    # numpydoc sections (Parameters, Returns, Attributes) where shapes matter; their types are
+    # read as text, not as cross-references.
+    napoleon_google_docstring: false
+    napoleon_numpy_docstring: true
+    napoleon_use_param: false
+    napoleon_use_rtype: false
+    napoleon_use_ivar: true
     autodoc_member_order: bysource
     suppress_warnings: []
     nitpicky: true

@@ -8,7 +8,7 @@ For n = 2 … max-n (default 10) the equations of motion M q̈ = F of a chain of
 point masses on massless rods (angles from the downward vertical, y axis pointing
 down, U = −Σ m_i g y_i) are derived twice:
 
-* lagrange_lib: ``n_link_pendulum(n).equations_of_motion()``, building the System
+* lagrange_lib: ``n_link_pendulum(n).equations_of_motion``, building the System
   included;
 * sympy.physics.mechanics, written the way a sympy user would: dynamicsymbols, a
   ReferenceFrame, Points, Particles with their potential energy, ``Lagrangian``,
@@ -74,7 +74,7 @@ def derive_ours(n: int):
     tidy.cache_clear()
     start = time.perf_counter()
     system = n_link_pendulum(n)
-    M, F = system.equations_of_motion()
+    M, F = system.equations_of_motion
     return time.perf_counter() - start, M, F, system.coordinates
 
 

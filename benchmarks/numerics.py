@@ -278,7 +278,7 @@ def rhs_tables(args, rng, report, setup):
     tolerance = {"hand": TOL_2, "hand_np": TOL_2, "lm2": TOL_2, "lm8": TOL_8}
     ok = {key: worst[key] <= tolerance[key] for key in worst}
 
-    gen2, gen8 = model2._rhs, model8._rhs
+    gen2, gen8 = model2.functions["rhs"], model8.functions["rhs"]
     p2 = [PARAMS2[k] for k in ("m1", "m2", "l1", "l2", "g")]
     rows2 = [
         ("lagrange_lib model.rhs(0.0, y)", model2.rhs, None),
@@ -393,10 +393,10 @@ for i in range({changes}):
 png = []
 for _ in range(5):
     start = time.perf_counter()
-    print_figure(ex.figure, "png", bbox_inches="tight")
+    print_figure(ex._figure, "png", bbox_inches="tight")
     png.append(time.perf_counter() - start)
 RESULT = json.dumps({{
-    "backend": matplotlib.get_backend(), "canvas": type(ex.figure.canvas).__name__,
+    "backend": matplotlib.get_backend(), "canvas": type(ex._figure.canvas).__name__,
     "seconds": seconds, "counted": counted, "png": statistics.median(png),
 }})
 """
@@ -454,9 +454,9 @@ def explorer_section(system2, changes: int, kernel: bool, report) -> bool:
             )
             integrate.append(time.perf_counter() - start)
             start = time.perf_counter()
-            print_figure(ex.figure, "png", bbox_inches="tight")
+            print_figure(ex._figure, "png", bbox_inches="tight")
             png.append(time.perf_counter() - start)
-    canvas = type(ex.figure.canvas).__name__
+    canvas = type(ex._figure.canvas).__name__
     print(
         f"4. explorer refresh, {changes} changes of φ1 (t_span {ex.t_span}, "
         f"{ex.samples} samples, rtol = atol = {ex.rtol:g})"

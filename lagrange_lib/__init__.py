@@ -24,22 +24,29 @@ from .coordinates import (
     t,
 )
 from .equations import (
+    christoffel_forcing,
     energy_function,
+    energy_function_from_parts,
     generalized_forces,
+    kinetic_energy_parts,
     lagrange_equations,
+    linear_in_accelerations,
     metric_tensor,
     solve_accelerations,
+    variation,
 )
 from .errors import (
     ConstraintError,
     CoordinateError,
     LagrangeError,
     LagrangeTypeError,
+    MassError,
     ParameterError,
     PositionError,
     SingularMassMatrixError,
     StateError,
 )
+from .sketch import Circle, Pulley, Rod, Rope, Spring, Support, Track, View
 from .system import Particle, System
 
 __all__ = [
@@ -53,11 +60,24 @@ __all__ = [
     "spherical",
     "Particle",
     "System",
+    "Rod",
+    "Rope",
+    "Track",
+    "Spring",
+    "Support",
+    "Pulley",
+    "Circle",
+    "View",
     "lagrange_equations",
+    "linear_in_accelerations",
     "solve_accelerations",
     "metric_tensor",
     "generalized_forces",
+    "variation",
+    "kinetic_energy_parts",
+    "christoffel_forcing",
     "energy_function",
+    "energy_function_from_parts",
     "degrees_of_freedom",
     "independent_constraints",
     "classify_constraint",
@@ -67,6 +87,7 @@ __all__ = [
     "LagrangeTypeError",
     "CoordinateError",
     "PositionError",
+    "MassError",
     "ConstraintError",
     "ParameterError",
     "SingularMassMatrixError",

@@ -4,7 +4,7 @@ Every function returns a fresh :class:`~lagrange_lib.system.System`. Parameters 
 positive symbols (so that sympy knows √(l²) = l), named as in the text. In the plane
 pendulums the y axis points *down*, as in the source (x = l sin φ, y = l cos φ), so
 gravity's potential is U = −Σ m g y; elsewhere z (or y) points up and U = Σ m g z.
-Each system also carries a sketch for the figures (see :mod:`lagrange_lib.plotting`).
+Each system also carries a sketch for the figures (see :mod:`lagrange_lib.sketch`).
 """
 
 from __future__ import annotations
@@ -12,6 +12,8 @@ from __future__ import annotations
 import sympy as sp
 
 from .coordinates import coordinates, polar, spherical, t
+from .errors import CoordinateError, LagrangeTypeError
+from .sketch import Circle, Pulley, Rod, Rope, Spring, Support, Track, View, chain
 from .system import Particle, System
 
 __all__ = [
@@ -32,20 +34,12 @@ __all__ = [
     "particle_on_cone",
 ]
 
-_Y_DOWN = {"axes": (0, 1), "y_down": True}
-_XZ = {"axes": (0, 2)}
+_Y_DOWN = View(axes=(0, 1), y_down=True)
+_XZ = View(axes=(0, 2))
 
 
 def _positive(names: str):
     return sp.symbols(names, positive=True)
-
-
-def _chain(n: int):
-    sketch, previous = [("support", (0, 0))], (0, 0)
-    for i in range(n):
-        sketch.append(("rod", previous, i))
-        previous = i
-    return sketch
 
 
 def simple_pendulum() -> System:
@@ -56,7 +50,7 @@ def simple_pendulum() -> System:
     m, l, g = _positive("m l g")
     (phi,) = coordinates("phi")
     r = sp.Matrix([l * sp.sin(phi), l * sp.cos(phi)])
-    return System([Particle(m, r)], (phi,), potential=-m * g * r[1], sketch=_chain(1), view=_Y_DOWN)
+    return System([Particle(m, r)], (phi,), potential=-m * g * r[1], sketch=chain(1), view=_Y_DOWN)
 
 
 def double_pendulum() -> System:
@@ -69,8 +63,12 @@ def double_pendulum() -> System:
 
 def n_link_pendulum(n: int, names: str = "phi") -> System:
     """A chain of n masses m1…mn on rods l1…ln, angles phi1…phin from the downward vertical."""
-    if not isinstance(n, int) or isinstance(n, bool) or n < 1:
-        raise ValueError(f"n_link_pendulum needs a positive integer number of links, got {n!r}.")
+    if not isinstance(n, int) or isinstance(n, bool):
+        raise LagrangeTypeError(f"n_link_pendulum needs a whole number of links, got {n!r}.")
+    if n < 1:
+        raise CoordinateError(
+            f"n_link_pendulum needs at least one link (one angle per link), got {n}."
+        )
     masses = sp.symbols(f"m1:{n + 1}", positive=True)
     lengths = sp.symbols(f"l1:{n + 1}", positive=True)
     g = sp.Symbol("g", positive=True)
@@ -80,7 +78,7 @@ def n_link_pendulum(n: int, names: str = "phi") -> System:
         r = r + sp.Matrix([l * sp.sin(a), l * sp.cos(a)])
         particles.append(Particle(m, r))
         potential -= m * g * r[1]
-    return System(particles, angles, potential=potential, sketch=_chain(n), view=_Y_DOWN)
+    return System(particles, angles, potential=potential, sketch=chain(n), view=_Y_DOWN)
 
 
 def damped_pendulum() -> System:
@@ -94,7 +92,7 @@ def damped_pendulum() -> System:
         (phi,),
         potential=-m * g * r[1],
         forces=[drag],
-        sketch=_chain(1),
+        sketch=chain(1),
         view=_Y_DOWN,
     )
 
@@ -105,7 +103,7 @@ def driven_support_pendulum() -> System:
     (phi,) = coordinates("phi")
     pivot = sp.Matrix([a * sp.cos(w * t), 0])
     r = pivot + sp.Matrix([l * sp.sin(phi), l * sp.cos(phi)])
-    sketch = [("track", (-a, 0), (a, 0)), ("support", pivot), ("rod", pivot, 0)]
+    sketch = [Track((-a, 0), (a, 0)), Support(pivot), Rod(pivot, 0)]
     return System([Particle(m, r)], (phi,), potential=-m * g * r[1], sketch=sketch, view=_Y_DOWN)
 
 
@@ -118,7 +116,7 @@ def pendulum_on_cart() -> System:
     x, theta = coordinates("x theta")
     cart = sp.Matrix([x, 0])
     bob = sp.Matrix([x + l * sp.sin(theta), -l * sp.cos(theta)])
-    sketch = [("track", (-2 * l, 0), (2 * l, 0)), ("rod", 0, 1)]
+    sketch = [Track((-2 * l, 0), (2 * l, 0)), Rod(0, 1)]
     return System(
         [Particle(M, cart), Particle(m, bob)], (x, theta), potential=m * g * bob[1], sketch=sketch
     )
@@ -134,7 +132,7 @@ def spherical_pendulum() -> System:
     r = sp.Matrix(
         [l * sp.sin(theta) * sp.cos(phi), l * sp.sin(theta) * sp.sin(phi), -l * sp.cos(theta)]
     )
-    sketch = [("support", (0, 0, 0)), ("rod", (0, 0, 0), 0)]
+    sketch = [Support((0, 0, 0)), Rod((0, 0, 0), 0)]
     return System([Particle(m, r)], (theta, phi), potential=m * g * r[2], sketch=sketch, view=_XZ)
 
 
@@ -157,11 +155,11 @@ def bead_on_rotating_hoop() -> System:
     # Drawn in the turning plane: the bead at (R sin θ, −R cos θ) on a circle of radius R.
     in_plane = sp.Matrix([R * sp.sin(theta), 0, -R * sp.cos(theta)])
     sketch = [
-        ("circle", (0, 0, 0), R),
-        ("track", (0, 0, -1.3 * R), (0, 0, 1.3 * R)),
-        ("rod", (0, 0, 0), in_plane),
+        Circle((0, 0, 0), R),
+        Track((0, 0, -1.3 * R), (0, 0, 1.3 * R)),
+        Rod((0, 0, 0), in_plane),
     ]
-    view = {"axes": (0, 2), "positions": [in_plane]}
+    view = View(axes=(0, 2), positions=(in_plane,))
     return System([Particle(m, r)], (theta,), potential=m * g * r[2], sketch=sketch, view=view)
 
 
@@ -187,7 +185,7 @@ def central_force(potential=None) -> System:
     (m,) = _positive("m,")
     r, phi = coordinates("r phi")
     U = sp.Function("U")(r) if potential is None else potential
-    return System([Particle(m, polar(r, phi))], (r, phi), potential=U, sketch=[("support", (0, 0))])
+    return System([Particle(m, polar(r, phi))], (r, phi), potential=U, sketch=[Support((0, 0))])
 
 
 def vertical_spring() -> System:
@@ -200,9 +198,9 @@ def vertical_spring() -> System:
     (z,) = coordinates("z")
     U = m * g * z + k * (-z - l0) ** 2 / 2
     sketch = [
-        ("track", (-0.3 * l0, 0, 0), (0.3 * l0, 0, 0)),
-        ("support", (0, 0, 0)),
-        ("spring", (0, 0, 0), 0),
+        Track((-0.3 * l0, 0, 0), (0.3 * l0, 0, 0)),
+        Support((0, 0, 0)),
+        Spring((0, 0, 0), 0),
     ]
     return System([Particle(m, sp.Matrix([0, 0, z]))], (z,), potential=U, sketch=sketch, view=_XZ)
 
@@ -219,7 +217,7 @@ def two_body(potential=None) -> System:
     rel = polar(r, phi)
     M = m1 + m2
     U = sp.Function("U")(r) if potential is None else potential
-    sketch = [("rope", 0, 1), ("support", R)]
+    sketch = [Rope(0, 1), Support(R)]
     return System(
         [Particle(m1, R + m2 / M * rel), Particle(m2, R - m1 / M * rel)],
         (X, Y, r, phi),
@@ -248,18 +246,19 @@ def atwood_machine(pulley_mass: bool = True) -> System:
         bodies.append((M, 1, yB))
     particles = [Particle(m, sp.Matrix([x, y])) for m, x, y in bodies]
     potential = -g * sp.Add(*[m * y for m, _, y in bodies])
+    half = sp.Rational(1, 2)
     sketch = [
-        ("support", (0, -1)),
-        ("rod", (0, -1), (0, 0)),
-        ("pulley", (0, 0), 1),
-        ("pulley", pulley_B, sp.Rational(1, 2)),
-        ("rope", (-1, 0), 0),
-        ("rope", (1, 0), pulley_B + sp.Matrix([0, 0])),
-        ("rope", pulley_B + sp.Matrix([-sp.Rational(1, 2), 0]), 1),
-        ("rope", pulley_B + sp.Matrix([sp.Rational(1, 2), 0]), 2),
+        Support((0, -1)),
+        Rod((0, -1), (0, 0)),
+        Pulley((0, 0), 1),
+        Pulley(pulley_B, half),
+        Rope((-1, 0), 0),
+        Rope((1, 0), pulley_B),
+        Rope(pulley_B + sp.Matrix([-half, 0]), 1),
+        Rope(pulley_B + sp.Matrix([half, 0]), 2),
     ]
     # The pulley's own mass is drawn as the pulley, not as a dot.
-    view = {"axes": (0, 1), "y_down": True, "hide": [3] if pulley_mass else []}
+    view = View(axes=(0, 1), y_down=True, hide=(3,) if pulley_mass else ())
     return System(particles, (y1, y2), potential=potential, sketch=sketch, view=view)
 
 

@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import sympy as sp
 
+from ._simplify import is_zero
 from .coordinates import as_expression, t
 from .equations import lagrange_equations
 from .errors import LagrangeError, LagrangeTypeError
@@ -104,18 +105,12 @@ def _numeric(expr, system, rng):
 
 
 def _is_zero(expr, system) -> bool:
+    """The library's zero test, with a numeric fallback at generic states of the system."""
     expr = sp.expand(expr)
-    if expr == 0:
-        return True
-    if sp.count_ops(expr) < 400 and sp.simplify(expr) == 0:
-        return True
     if expr.atoms(sp.core.function.AppliedUndef) - set(system.coordinates):
-        return False  # an undefined potential: only a symbolic zero counts
+        return is_zero(expr)  # an undefined potential: only a symbolic zero counts
     rng = np.random.default_rng(11)
-    try:
-        return all(abs(_numeric(expr, system, rng)) < 1e-9 for _ in range(4))
-    except (TypeError, ValueError):
-        return False
+    return is_zero(expr, lambda e: [_numeric(e, system, rng) for _ in range(4)])
 
 
 def _ratio(a, b, system):

@@ -70,6 +70,62 @@ def _as_variables(cartesian) -> list[sp.Expr]:
     return variables
 
 
+def _check_holonomic(exprs, variables) -> None:
+    for c in exprs:
+        if c.has(sp.Derivative):
+            raise ConstraintError(
+                f"constraint {c} involves velocities: it is not holonomic, and it restricts "
+                "velocities rather than positions; test it with is_integrable instead."
+            )
+        if not any(c.has(v) for v in variables):
+            raise ConstraintError(
+                f"constraint {c} = 0 involves none of the coordinates "
+                f"{', '.join(map(str, variables))}; drop it or list its coordinates."
+            )
+
+
+def _numeric_constraints(exprs, variables, rng):
+    """(residual, jacobian, number of variables) with parameters at fixed generic values."""
+    plain = [sp.Dummy(f"x{j}") for j in range(len(variables))]
+    exprs = [c.subs(dict(zip(variables, plain, strict=True))) for c in exprs]
+    # Given functions of time (a length l(t) pulled in) are parameters like any other.
+    given = set().union(*(c.atoms(sp.core.function.AppliedUndef) for c in exprs))
+    if given:
+        stand_ins = {f: sp.Dummy(str(f.func)) for f in given}
+        exprs = [c.subs(stand_ins) for c in exprs]
+    parameters = sorted(set().union(*(c.free_symbols for c in exprs)) - set(plain), key=str)
+    values = dict(zip(parameters, rng.uniform(0.7, 1.6, len(parameters)).tolist(), strict=True))
+    exprs = [c.subs(values) for c in exprs]
+    f = sp.lambdify([plain], exprs, "numpy")
+    fj = sp.lambdify([plain], sp.Matrix(exprs).jacobian(plain), "numpy")
+
+    def residual(x):
+        return np.asarray(f(x), dtype=float).ravel()
+
+    def jacobian(x):
+        return np.asarray(fj(x), dtype=float).reshape(len(exprs), len(plain))
+
+    return residual, jacobian, len(plain)
+
+
+def _ranks_on_the_constraint_set(residual, jacobian, size, rng, wanted=5, tries=40) -> list[int]:
+    """Ranks of the constraint Jacobian at points found by least squares from random starts."""
+    ranks = []
+    for _ in range(tries):
+        x0 = rng.uniform(-1.5, 1.5, size)
+        try:
+            sol = least_squares(residual, x0, jac=jacobian, xtol=1e-15, ftol=1e-15, gtol=1e-15)
+        except (ValueError, FloatingPointError, ZeroDivisionError):
+            continue
+        if not np.all(np.isfinite(sol.x)) or np.max(np.abs(sol.fun)) > 1e-9:
+            continue
+        s = np.linalg.svd(jacobian(sol.x), compute_uv=False)
+        ranks.append(int(np.sum(s > 1e-7 * max(1.0, s[0]))))
+        if len(ranks) == wanted:
+            break
+    return ranks
+
+
 def independent_constraints(constraints, cartesian) -> int:
     """K: the number of independent holonomic constraints among ``constraints``  (§2-1).
 
@@ -83,59 +139,14 @@ def independent_constraints(constraints, cartesian) -> int:
     variables = _as_variables(cartesian)
     if not exprs:
         return 0
-    for c in exprs:
-        if c.has(sp.Derivative):
-            raise ConstraintError(
-                f"constraint {c} involves velocities: it is not holonomic, and it restricts "
-                "velocities rather than positions; test it with is_integrable instead."
-            )
-        if not any(c.has(v) for v in variables):
-            raise ConstraintError(
-                f"constraint {c} = 0 involves none of the coordinates "
-                f"{', '.join(map(str, variables))}; drop it or list its coordinates."
-            )
-
-    plain = [sp.Dummy(f"x{j}") for j in range(len(variables))]
-    exprs = [c.subs(dict(zip(variables, plain, strict=True))) for c in exprs]
-    # Given functions of time (a length l(t) pulled in) are parameters like any other.
-    given = set().union(*(c.atoms(sp.core.function.AppliedUndef) for c in exprs))
-    if given:
-        stand_ins = {f: sp.Dummy(str(f.func)) for f in given}
-        exprs = [c.subs(stand_ins) for c in exprs]
-    parameters = sorted(set().union(*(c.free_symbols for c in exprs)) - set(plain), key=str)
+    _check_holonomic(exprs, variables)
     rng = np.random.default_rng(_SEED)
-    values = {
-        p: float(v) for p, v in zip(parameters, rng.uniform(0.7, 1.6, len(parameters)), strict=True)
-    }
-    exprs = [c.subs(values) for c in exprs]
-    jac = sp.Matrix(exprs).jacobian(plain)
-    f = sp.lambdify([plain], exprs, "numpy")
-    fj = sp.lambdify([plain], jac, "numpy")
-
-    def residual(x):
-        return np.asarray(f(x), dtype=float).ravel()
-
-    def jacobian(x):
-        return np.asarray(fj(x), dtype=float).reshape(len(exprs), len(plain))
-
-    ranks = []
-    for _ in range(40):
-        x0 = rng.uniform(-1.5, 1.5, len(plain))
-        try:
-            sol = least_squares(residual, x0, jac=jacobian, xtol=1e-15, ftol=1e-15, gtol=1e-15)
-        except (ValueError, FloatingPointError, ZeroDivisionError):
-            continue
-        if not np.all(np.isfinite(sol.x)) or np.max(np.abs(sol.fun)) > 1e-9:
-            continue
-        s = np.linalg.svd(jacobian(sol.x), compute_uv=False)
-        ranks.append(int(np.sum(s > 1e-7 * max(1.0, s[0]))))
-        if len(ranks) == 5:
-            break
+    residual, jacobian, size = _numeric_constraints(exprs, variables, rng)
+    ranks = _ranks_on_the_constraint_set(residual, jacobian, size, rng)
     if not ranks:
         raise ConstraintError(
             "no configuration satisfies all the constraints "
-            f"{', '.join(f'{c} = 0' for c in _as_expressions(constraints))}; "
-            "are they consistent?"
+            f"{', '.join(f'{c} = 0' for c in exprs)}; are they consistent?"
         )
     return max(ranks)
 
@@ -177,6 +188,7 @@ class ConstraintKind:
 
     @property
     def scleronomic(self) -> bool:
+        """True when the constraint does not depend on t explicitly."""
         return not self.rheonomic
 
     def __str__(self) -> str:
@@ -248,27 +260,10 @@ def classify_constraint(constraint, cartesian) -> ConstraintKind:
         kind = f"holonomic ({time}), an integrable velocity constraint"
     else:
         kind = f"non-holonomic, a non-integrable Pfaffian form ({time})"
-    return ConstraintKind(integrable, rheo, kind, tuple(coeffs) + (a_t,), integrable)
+    return ConstraintKind(integrable, rheo, kind, (*coeffs, a_t), integrable)
 
 
-def is_integrable(forms, variables) -> bool:
-    """Are the Pfaffian constraints Σ_i a_ki dx_i = 0 (k = 1 … K) integrable?  (§2-7, Frobenius)
-
-    ``forms`` holds one list of coefficients a_k1 … a_km per constraint, ``variables``
-    the m variables x_i (include t as a variable for a time-dependent form). The allowed
-    directions X (with Σ_i a_ki X^i = 0 for every k) form a distribution; by Frobenius'
-    theorem the constraints integrate to K relations f_k(x) = 0 — they are holonomic —
-    exactly when every Lie bracket [X, Y]^i = Σ_j (X^j ∂_j Y^i − Y^j ∂_j X^i) of two allowed
-    directions is allowed again. A form that needs an integrating factor, such as
-    y dx − x dy, is integrable.
-
-    >>> import sympy as sp
-    >>> x, y, th = sp.symbols("x y theta")
-    >>> is_integrable([[sp.sin(th), -sp.cos(th), 0]], [x, y, th])   # knife edge
-    False
-    >>> is_integrable([[y, -x]], [x, y])
-    True
-    """
+def _check_variables(variables) -> list:
     if isinstance(variables, sp.Basic) and not isinstance(variables, sp.Tuple):
         variables = [variables]
     variables = as_sequence(variables, "variables")
@@ -277,9 +272,13 @@ def is_integrable(forms, variables) -> bool:
     for v in variables:
         if not isinstance(v, sp.Symbol):
             raise ConstraintError(f"{v!r} is not a plain symbol; Pfaffian forms use symbols.")
-    for v in variables:
         if variables.count(v) > 1:
             raise ConstraintError(f"variable {v} appears twice; give the variables once each.")
+    return variables
+
+
+def _check_forms(forms, variables) -> sp.Matrix:
+    """The coefficients a_ki as a matrix, one row per constraint, or an error saying why not."""
     if isinstance(forms, sp.MatrixBase):
         forms = forms.tolist()
     forms = as_sequence(forms, "forms")
@@ -302,19 +301,42 @@ def is_integrable(forms, variables) -> bool:
     A = sp.Matrix(rows)
     if all(c == 0 for c in A):
         raise ConstraintError("every coefficient is zero: the forms constrain nothing.")
+    return A
+
+
+def lie_bracket(X, Y, variables) -> sp.Matrix:
+    """[X, Y]^i = Σ_j (X^j ∂_j Y^i − Y^j ∂_j X^i): the bracket of two vector fields."""
+    return sp.Matrix(
+        [
+            sum(X[j] * sp.diff(Y[k], v) - Y[j] * sp.diff(X[k], v) for j, v in enumerate(variables))
+            for k in range(len(variables))
+        ]
+    )
+
+
+def is_integrable(forms, variables) -> bool:
+    """Are the Pfaffian constraints Σ_i a_ki dx_i = 0 (k = 1 … K) integrable?  (§2-7, Frobenius)
+
+    ``forms`` holds one list of coefficients a_k1 … a_km per constraint, ``variables``
+    the m variables x_i (include t as a variable for a time-dependent form). The allowed
+    directions X (with Σ_i a_ki X^i = 0 for every k) form a distribution; by Frobenius'
+    theorem the constraints integrate to K relations f_k(x) = 0 — they are holonomic —
+    exactly when every Lie bracket [X, Y] of two allowed directions is allowed again. A
+    form that needs an integrating factor, such as y dx − x dy, is integrable.
+
+    >>> import sympy as sp
+    >>> x, y, th = sp.symbols("x y theta")
+    >>> is_integrable([[sp.sin(th), -sp.cos(th), 0]], [x, y, th])   # knife edge
+    False
+    >>> is_integrable([[y, -x]], [x, y])
+    True
+    """
+    variables = _check_variables(variables)
+    A = _check_forms(forms, variables)
     directions = A.nullspace(simplify=True)
     for i, X in enumerate(directions):
         for Y in directions[i + 1 :]:
-            bracket = sp.Matrix(
-                [
-                    sum(
-                        X[j] * sp.diff(Y[k], v) - Y[j] * sp.diff(X[k], v)
-                        for j, v in enumerate(variables)
-                    )
-                    for k in range(len(variables))
-                ]
-            )
-            residual = A * bracket
+            residual = A * lie_bracket(X, Y, variables)
             if any(sp.simplify(sp.together(r)) != 0 for r in residual):
                 return False
     return True

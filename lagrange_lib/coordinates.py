@@ -14,6 +14,7 @@ Matrix([
 
 from __future__ import annotations
 
+import re
 from collections.abc import Iterable
 
 import sympy as sp
@@ -25,12 +26,10 @@ t = sp.Symbol("t", real=True)
 
 __all__ = [
     "t",
-    "as_sequence",
-    "as_expression",
     "coordinates",
     "check_coordinates",
-    "as_position",
     "dotted",
+    "tex_name",
     "cartesian",
     "polar",
     "cylindrical",
@@ -68,7 +67,7 @@ def as_expression(obj, what: str) -> sp.Expr:
         raise LagrangeTypeError(f"{what} must be a scalar expression, got {type(obj).__name__}.")
     try:
         expr = sp.sympify(obj, strict=True)
-    except Exception:  # noqa: BLE001 - sympify raises many kinds
+    except Exception:  # sympify raises many kinds
         raise LagrangeTypeError(f"{what} {obj!r} is not a sympy expression or number.") from None
     if not isinstance(expr, sp.Expr):
         raise LagrangeTypeError(
@@ -105,6 +104,24 @@ def coordinates(names: str | Iterable[str]) -> tuple[sp.Function, ...]:
     return tuple(sp.Function(name, real=True)(t) for name in split)
 
 
+def _check_coordinate(q) -> None:
+    """One coordinate: an undefined function of t alone, or an error saying how to make one."""
+    if not isinstance(q, sp.Basic):
+        raise LagrangeTypeError(
+            f"coordinate {q!r} is a {type(q).__name__}, not a sympy function of t; "
+            "make coordinates with coordinates('q1 q2')."
+        )
+    if isinstance(q, sp.core.function.AppliedUndef) and q.args == (t,):
+        return
+    if isinstance(q, sp.core.function.AppliedUndef):
+        hint = f"write it as {q.func}(t), e.g. with coordinates('{q.func}')"
+    elif isinstance(q, sp.Symbol):
+        hint = f"make it with coordinates('{q}')"
+    else:
+        hint = "make coordinates with coordinates('q1 q2')"
+    raise CoordinateError(f"coordinate {q} is not a function of t alone; {hint}.")
+
+
 def check_coordinates(coords) -> tuple:
     """Validate a sequence of generalized coordinates and return it as a tuple.
 
@@ -122,19 +139,7 @@ def check_coordinates(coords) -> tuple:
     if not coords:
         raise CoordinateError("a system needs at least one generalized coordinate.")
     for q in coords:
-        if not isinstance(q, sp.Basic):
-            raise LagrangeTypeError(
-                f"coordinate {q!r} is a {type(q).__name__}, not a sympy function of t; "
-                "make coordinates with coordinates('q1 q2')."
-            )
-        if not (isinstance(q, sp.core.function.AppliedUndef) and q.args == (t,)):
-            if isinstance(q, sp.core.function.AppliedUndef):
-                hint = f"write it as {q.func}(t), e.g. with coordinates('{q.func}')"
-            elif isinstance(q, sp.Symbol):
-                hint = f"make it with coordinates('{q}')"
-            else:
-                hint = "make coordinates with coordinates('q1 q2')"
-            raise CoordinateError(f"coordinate {q} is not a function of t alone; {hint}.")
+        _check_coordinate(q)
     seen = set()
     for q in coords:
         if q in seen:
@@ -163,8 +168,20 @@ def as_position(position, *, what: str = "position") -> sp.Matrix:
     return sp.Matrix(components)
 
 
+def as_force(force, dimension: int, *, what: str = "force") -> sp.Matrix:
+    """A Cartesian force vector of ``dimension`` components; the number 0 stands for none."""
+    if not isinstance(force, bool) and isinstance(force, int | float | sp.Expr) and force == 0:
+        return sp.zeros(dimension, 1)
+    vector = as_position(force, what=what)
+    if vector.shape[0] != dimension:
+        raise PositionError(
+            f"{what} has {vector.shape[0]} components; the positions have {dimension}."
+        )
+    return vector
+
+
 def dotted(expr):
-    """expr as the text writes it: q for q(t), q̇ for dq/dt and q̈ for d²q/dt².
+    r"""expr as the text writes it: q for q(t), q̇ for dq/dt and q̈ for d²q/dt².
 
     For display only (the symbols it puts in are new ones, named with LaTeX dots).
 
@@ -172,17 +189,28 @@ def dotted(expr):
     >>> (phi,) = coordinates("phi")
     >>> import sympy as sp
     >>> print(sp.latex(dotted(phi.diff(t) ** 2 + phi.diff(t, 2))))
-    \\ddot{\\phi} + \\dot{\\phi}^{2}
+    \ddot{\varphi} + \dot{\varphi}^{2}
     """
     expr = sp.sympify(expr)
     functions = {f for f in expr.atoms(sp.core.function.AppliedUndef) if f.args == (t,)}
     replace = {}
     for f in functions:
-        name = sp.latex(sp.Symbol(str(f.func)))
+        name = tex_name(str(f.func))
         replace[f.diff(t, 2)] = sp.Symbol(rf"\ddot{{{name}}}", real=True)
         replace[f.diff(t)] = sp.Symbol(rf"\dot{{{name}}}", real=True)
     out = expr.xreplace({k: v for k, v in replace.items() if expr.has(k)})
-    return out.xreplace({f: sp.Symbol(str(f.func), real=True) for f in functions})
+    return out.xreplace({f: sp.Symbol(tex_name(str(f.func)), real=True) for f in functions})
+
+
+def tex_name(name: str) -> str:
+    r"""LaTeX for a coordinate name, as sympy writes it: 'phi1' → '\varphi_{1}', 'x' → 'x'.
+
+    The book writes the angle φ as ``\varphi`` throughout; sympy's ``\phi`` is the other glyph.
+
+    >>> tex_name("phi1"), tex_name("theta"), tex_name("x")
+    ('\\varphi_{1}', '\\theta', 'x')
+    """
+    return re.sub(r"\\phi(?![a-zA-Z])", r"\\varphi", sp.latex(sp.Symbol(name)))
 
 
 def cartesian(x, y, z=None) -> sp.Matrix:

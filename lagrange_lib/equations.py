@@ -1,201 +1,73 @@
 """Lagrange's equations as pure functions on sympy expressions  (§2-2 to §2-6).
 
-Everything here differentiates on plain symbols: a coordinate q(t), its velocity
-q̇ and its acceleration q̈ are replaced by three independent symbols, partial
-derivatives are taken on those, and the total time derivative is the chain rule
+Each function mirrors a formula of the text. Coordinates are functions of t, as made by
+:func:`~lagrange_lib.coordinates.coordinates`, and results come back in q(t), q̇(t), q̈(t).
+Internally everything is differentiated on plain symbols (see ``lagrange_lib._plain``); a
+caller that already works on plain symbols (``System`` does) passes its
+``PlainCoordinates`` instead of the coordinates and gets plain results, with no conversion.
 
-    d/dt f(q, q̇, t) = Σ_α (∂f/∂q_α q̇_α + ∂f/∂q̇_α q̈_α) + ∂f/∂t .
+The kinetic energy of particles at r_i(q, t) splits by degree in the velocities,
 
-Results are handed back in terms of q(t), q̇(t), q̈(t), so that they print the way
-the text writes them. No blanket ``simplify`` is applied; :func:`tidy` applies two
-cheap trigonometric rules where they pay (sin²a + cos²a = 1 and
-cos a cos b + sin a sin b = cos(a − b)).
+    E_c = ½ Σ_i m_i ṙ_i² = ½ q̇ᵀ M q̇ + bᵀ q̇ + T₀ = T₂ + T₁ + T₀,
+
+and Lagrange's equations of L = E_c − U(q, t) with generalized forces Φ are M q̈ = F, F given
+by the Christoffel symbols of M and the rheonomic terms (:func:`christoffel_forcing`).
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-from dataclasses import dataclass
-from functools import lru_cache
+from collections.abc import Callable, Sequence
 
 import sympy as sp
-from sympy.simplify.fu import TR10i
 
-from .coordinates import as_expression, as_position, as_sequence, check_coordinates, t
+from ._plain import PlainCoordinates, plain_or_functions
+from ._simplify import collect_parameters, is_zero, tidy
+from .coordinates import as_expression, as_force, as_position, as_sequence, check_coordinates, t
 from .errors import LagrangeError, PositionError, SingularMassMatrixError
 
 __all__ = [
-    "PlainCoordinates",
-    "tidy",
-    "collect_parameters",
-    "is_zero",
-    "solve_jointly",
-    "total_time_derivative",
     "lagrange_equations",
-    "solve_accelerations",
     "linear_in_accelerations",
+    "solve_jointly",
+    "solve_accelerations",
     "metric_tensor",
     "generalized_forces",
+    "variation",
+    "kinetic_energy_parts",
+    "christoffel_forcing",
     "energy_function",
+    "energy_function_from_parts",
 ]
 
 
-# --- plain symbols ------------------------------------------------------------------
+def _plain(coords) -> tuple[PlainCoordinates, Callable, Callable]:
+    """(plain symbols, to-plain, from-plain): for PlainCoordinates, nothing to convert."""
+    if isinstance(coords, PlainCoordinates):
+        return coords, _same, _same
+    plain = PlainCoordinates.of(coords)
+    return plain, plain.plain, plain.unplain
 
 
-@dataclass(frozen=True)
-class PlainCoordinates:
-    """The plain symbols (q, q̇, q̈) standing for coordinates q(t) and their derivatives."""
-
-    coordinates: tuple
-    q: tuple
-    qdot: tuple
-    qddot: tuple
-
-    @classmethod
-    def of(cls, coords) -> PlainCoordinates:
-        coords = check_coordinates(coords)
-        names = [str(c.func) for c in coords]
-        return cls(
-            coords,
-            tuple(sp.Dummy(n, real=True) for n in names),
-            tuple(sp.Dummy(f"{n}_dot", real=True) for n in names),
-            tuple(sp.Dummy(f"{n}_ddot", real=True) for n in names),
-        )
-
-    @property
-    def _to_plain(self) -> dict:
-        out = {}
-        for c, a, v, q in zip(self.coordinates, self.qddot, self.qdot, self.q, strict=True):
-            out[c.diff(t, 2)] = a
-            out[c.diff(t)] = v
-            out[c] = q
-        return out
-
-    @property
-    def _from_plain(self) -> dict:
-        return {v: k for k, v in self._to_plain.items()}
-
-    def plain(self, expr):
-        """expr with q(t), q̇(t), q̈(t) replaced by the plain symbols."""
-        expr = sp.sympify(expr)
-        for c in self.coordinates:
-            for order in (3, 4):
-                if expr.has(c.diff(t, order)):
-                    raise LagrangeError(
-                        f"{c.diff(t, order)} appears; Lagrangians and forces may depend on "
-                        f"{c} and its first derivative only."
-                    )
-        return expr.xreplace(self._to_plain)
-
-    def unplain(self, expr):
-        """expr with the plain symbols replaced by q(t), q̇(t), q̈(t)."""
-        return sp.sympify(expr).xreplace(self._from_plain)
-
-    def time_derivative(self, expr):
-        """d/dt of a plain expression in q, q̇, t (chain rule, nothing evaluated as a function)."""
-        return total_time_derivative(expr, self.q, self.qdot, self.qddot)
-
-
-def total_time_derivative(expr, q: Sequence, qdot: Sequence, qddot: Sequence):
-    """d f/dt = Σ_α (∂f/∂q_α q̇_α + ∂f/∂q̇_α q̈_α) + ∂f/∂t, on plain symbols."""
-    total = sp.diff(expr, t)
-    for a, v, acc in zip(q, qdot, qddot, strict=True):
-        total += sp.diff(expr, a) * v + sp.diff(expr, v) * acc
-    return total
-
-
-# --- targeted simplification --------------------------------------------------------
-
-
-def _pythagoras(expr):
-    """Replace c·sin²a + c·cos²a by c wherever a common coefficient c appears."""
-    expr = sp.expand(expr)
-    changed = True
-    while changed:
-        changed = False
-        for s in expr.atoms(sp.sin):
-            a = s.args[0]
-            S, C = sp.sin(a) ** 2, sp.cos(a) ** 2
-            A, B = expr.coeff(S), expr.coeff(C)
-            if A == 0 or B == 0:
-                continue
-            common = set(sp.Add.make_args(sp.expand(A))) & set(sp.Add.make_args(sp.expand(B)))
-            if common:
-                c = sp.Add(*common)
-                expr = sp.expand(expr - c * S - c * C + c)
-                changed = True
-                break
+def _same(expr):
     return expr
 
 
-@lru_cache(maxsize=4096)
-def tidy(expr):
-    """Two cheap identities: sin²a + cos²a = 1 and cos a cos b + sin a sin b = cos(a − b).
-
-    Used on the small pieces a mass matrix is built from (one dot product of two
-    Jacobian columns of one particle), where they turn, say, l₁l₂(cos φ₁ cos φ₂ +
-    sin φ₁ sin φ₂) into l₁l₂ cos(φ₁ − φ₂). Results are cached.
-    """
-    expr = sp.sympify(expr)
-    if expr.is_number or not expr.has(sp.sin, sp.cos):
-        return sp.expand(expr) if expr.is_Add or expr.is_Mul else expr
-    out = _pythagoras(expr)
-    if out.has(sp.sin, sp.cos):
-        out = TR10i(out)
-    return out
-
-
-def collect_parameters(expr, variables):
-    """Σ_k c_k(parameters) f_k(q, t) with each coefficient c_k factored.
-
-    Terms with the same dependence f_k on the ``variables`` (and t) are gathered and
-    their parameter coefficients factored, so that m₁²m₂/(m₁+m₂)² + m₁m₂²/(m₁+m₂)²
-    becomes m₁m₂/(m₁+m₂) and l₁²m₁ + l₁²m₂ becomes l₁²(m₁+m₂).
-    """
-    expr = sp.expand(expr)
-    if expr == 0:
-        return expr
-    groups: dict = {}
-    for term in sp.Add.make_args(expr):
-        coeff, shape = term.as_independent(*variables, t, as_Add=False)
-        groups[shape] = groups.get(shape, 0) + coeff
-    return sp.Add(*[sp.factor(c) * shape for shape, c in groups.items()])
-
-
-def is_zero(expr) -> bool:
-    """Zero after the cheap rules; falls back to simplify only for small expressions."""
-    expr = sp.sympify(expr)
-    if expr == 0:
-        return True
-    reduced = tidy(expr)
-    if reduced == 0:
-        return True
-    if sp.count_ops(reduced) < 200:
-        return sp.simplify(reduced) == 0
-    return False
-
-
-# --- Lagrange's equations -----------------------------------------------------------
-
-
-def _check_expression(expr, what: str):
-    return as_expression(expr, what)
-
-
-def _check_generalized_forces(forces, n: int, coords):
+def _forces_per_coordinate(forces, plain: PlainCoordinates) -> list:
     if forces is None:
-        return [sp.Integer(0)] * n
+        return [sp.Integer(0)] * len(plain.q)
     forces = as_sequence(forces, "forces")
-    if len(forces) != n:
+    if len(forces) != len(plain.q):
         raise LagrangeError(
             f"forces: give one generalized force per coordinate "
-            f"({', '.join(map(str, coords))}), got {len(forces)}."
+            f"({', '.join(map(str, plain.coordinates))}), got {len(forces)}."
         )
     return [
-        _check_expression(f, f"generalized force Φ for {c}")
-        for f, c in zip(forces, coords, strict=True)
+        as_expression(f, f"generalized force Φ for {c}")
+        for f, c in zip(forces, plain.coordinates, strict=True)
     ]
+
+
+# --- Lagrange's equations ------------------------------------------------------------
 
 
 def lagrange_equations(L, coords, forces=None) -> list:
@@ -207,36 +79,43 @@ def lagrange_equations(L, coords, forces=None) -> list:
     ``forces`` the generalized forces Φ_α of what L leaves out (``None``: none). With
     L = E_c and Φ_α the applied forces this is equation (6) of §2-3; with L = E_c − U
     and no Φ, the conservative form of §2-5.
+
+    >>> import sympy as sp
+    >>> from lagrange_lib import coordinates, t
+    >>> (x,) = coordinates("x")
+    >>> m, k = sp.symbols("m k", positive=True)
+    >>> lagrange_equations(m * x.diff(t) ** 2 / 2 - k * x**2 / 2, [x])
+    [k*x(t) + m*Derivative(x(t), (t, 2))]
     """
-    L = _check_expression(L, "the Lagrangian")
-    plain = PlainCoordinates.of(coords)
-    phi = [
-        plain.plain(f) for f in _check_generalized_forces(forces, len(plain.q), plain.coordinates)
+    L = as_expression(L, "the Lagrangian")
+    plain, to_plain, back = _plain(coords)
+    phi = [to_plain(f) for f in _forces_per_coordinate(forces, plain)]
+    Lp = to_plain(L)
+    return [
+        back(plain.time_derivative(sp.diff(Lp, v)) - sp.diff(Lp, q) - f)
+        for q, v, f in zip(plain.q, plain.qdot, phi, strict=True)
     ]
-    Lp = plain.plain(L)
-    residuals = []
-    for a, v, f in zip(plain.q, plain.qdot, phi, strict=True):
-        residuals.append(plain.time_derivative(sp.diff(Lp, v)) - sp.diff(Lp, a) - f)
-    return [plain.unplain(r) for r in residuals]
 
 
-def linear_in_accelerations(equations, coords):
+def linear_in_accelerations(equations, coords) -> tuple[sp.Matrix, sp.Matrix]:
     """(M, F) with the residuals E = M q̈ − F: M = ∂E/∂q̈, F = −E(q̈ = 0)."""
-    plain = PlainCoordinates.of(coords)
-    eqs = [
-        plain.plain(_check_expression(e, "equation")) for e in as_sequence(equations, "equations")
-    ]
+    plain, to_plain, back = _plain(coords)
+    eqs = [to_plain(as_expression(e, "equation")) for e in as_sequence(equations, "equations")]
     if len(eqs) != len(plain.q):
         raise LagrangeError(f"give one equation per coordinate ({len(plain.q)}), got {len(eqs)}.")
     M = sp.Matrix(eqs).jacobian(plain.qddot)
     if M.has(*plain.qddot):
         raise LagrangeError("the equations are not linear in the accelerations q̈.")
     F = -sp.Matrix(eqs).xreplace({a: 0 for a in plain.qddot})
-    return plain.unplain(M), plain.unplain(F)
+    return back(M), back(F)
 
 
-def solve_jointly(M: sp.Matrix, F: sp.Matrix, coords) -> sp.Matrix:
-    """q̈ = M⁻¹ F, all components at once; a singular M is a clear error."""
+def solve_jointly(M: sp.Matrix, F: sp.Matrix, coords: Sequence) -> sp.Matrix:
+    """q̈ = M⁻¹ F, all components at once; a singular M is a clear error.
+
+    Up to three coordinates by the adjugate over the (tidied) determinant, beyond by LU.
+    ``coords`` only names the coordinates in the error messages.
+    """
     n = M.shape[0]
     for i in range(n):
         if all(is_zero(M[i, j]) for j in range(n)):
@@ -269,21 +148,11 @@ def solve_accelerations(equations, coords) -> dict:
     return {c.diff(t, 2): acc[i] for i, c in enumerate(coords)}
 
 
-# --- metric and generalized forces --------------------------------------------------
+# --- the kinetic energy and the metric -------------------------------------------------
 
 
-def _plain_or_functions(coords):
-    """Coordinates may be plain symbols or functions of t; return (symbols, back-map)."""
-    if isinstance(coords, sp.Basic) and not isinstance(coords, sp.Tuple):
-        coords = (coords,)
-    coords = tuple(as_sequence(coords, "coordinates"))
-    if coords and all(isinstance(c, sp.Symbol) for c in coords):
-        for c in coords:
-            if coords.count(c) > 1:
-                raise LagrangeError(f"coordinate {c} appears twice; list each coordinate once.")
-        return coords, None
-    plain = PlainCoordinates.of(coords)
-    return plain.q, plain
+def _dot(u: sp.Matrix, v: sp.Matrix) -> sp.Expr:
+    return tidy((u.T * v)[0])
 
 
 def metric_tensor(position, coords) -> sp.Matrix:
@@ -301,24 +170,105 @@ def metric_tensor(position, coords) -> sp.Matrix:
     [0, r**2,                  0],
     [0,    0, r**2*sin(theta)**2]])
     """
-    symbols, plain = _plain_or_functions(coords)
+    symbols, plain = plain_or_functions(coords)
     r = as_position(position, what="position")
     if plain is not None:
-        r = r.applyfunc(plain.plain)
+        r = plain.plain(r)
     J = r.jacobian(symbols)
     n = len(symbols)
     g = sp.zeros(n, n)
     for i in range(n):
         for j in range(i, n):
-            g[i, j] = g[j, i] = collect_parameters(tidy((J[:, i].T * J[:, j])[0]), symbols)
-    return g if plain is None else g.applyfunc(plain.unplain)
+            g[i, j] = g[j, i] = collect_parameters(_dot(J[:, i], J[:, j]), symbols)
+    return g if plain is None else plain.unplain(g)
+
+
+def kinetic_energy_parts(
+    masses: Sequence, positions: Sequence[sp.Matrix], coords
+) -> tuple[sp.Matrix, sp.Matrix, sp.Expr]:
+    """(M, b, T₀) with E_c = ½ Σ_i m_i ṙ_i² = ½ q̇ᵀ M q̇ + bᵀ q̇ + T₀  (§2-3, §2-6).
+
+        M_αβ = Σ_i m_i ∂r_i/∂q_α · ∂r_i/∂q_β,   b_α = Σ_i m_i ∂r_i/∂q_α · ∂r_i/∂t,
+        T₀ = ½ Σ_i m_i (∂r_i/∂t)²,
+
+    from ṙ_i = Σ_α ∂r_i/∂q_α q̇_α + ∂r_i/∂t. M is Σ_i m_i times the metric of each particle's
+    relations; b and T₀ vanish when no r_i depends on t explicitly (scleronomic).
+    """
+    plain, to_plain, back = _plain(coords)
+    masses = [as_expression(m, "mass") for m in as_sequence(masses, "masses")]
+    rs = [to_plain(as_position(r, what="particle position")) for r in positions]
+    if len(rs) != len(masses):
+        raise PositionError(f"give one mass per position ({len(rs)}), got {len(masses)}.")
+    q, n = plain.q, len(plain.q)
+    J = [r.jacobian(q) for r in rs]
+    v0 = [r.diff(t) for r in rs]
+
+    def weighted(parts):
+        return collect_parameters(sp.Add(*[m * p for m, p in zip(masses, parts, strict=True)]), q)
+
+    M = sp.zeros(n, n)
+    for a in range(n):
+        for c in range(a, n):
+            M[a, c] = M[c, a] = weighted([_dot(Ji[:, a], Ji[:, c]) for Ji in J])
+    b = sp.zeros(n, 1)
+    T0 = sp.Integer(0)
+    if any(w != sp.zeros(*w.shape) for w in v0):
+        for a in range(n):
+            b[a] = weighted([_dot(Ji[:, a], w) for Ji, w in zip(J, v0, strict=True)])
+        T0 = weighted([_dot(w, w) for w in v0]) / 2
+    return back(M), back(b), back(T0)
+
+
+def christoffel_forcing(M, b, T0, U, forces, coords) -> sp.Matrix:
+    """F of M q̈ = F: Lagrange's equations of L = ½ q̇ᵀ M q̇ + bᵀ q̇ + T₀ − U with forces Φ.
+
+        F_α = Φ_α − Σ_βγ Γ_α,βγ q̇_β q̇_γ − Σ_β (∂_t M_αβ + ∂_β b_α − ∂_α b_β) q̇_β
+              − ∂_t b_α + ∂_α T₀ − ∂_α U,
+        Γ_α,βγ = ½ (∂_γ M_αβ + ∂_β M_αγ − ∂_α M_βγ)   (Christoffel symbols of the first kind).
+
+    M, b, T₀ and U depend on q and t only (U not on the velocities); ``forces`` holds one Φ_α
+    per coordinate (or ``None``). The term ∂_β b_α − ∂_α b_β is the gyroscopic (Coriolis)
+    force of a moving frame, −∂_t b_α and ∂_α T₀ its transport forces.
+    """
+    plain, to_plain, back = _plain(coords)
+    M, b = to_plain(sp.Matrix(M)), to_plain(sp.Matrix(b))
+    T0, U = to_plain(as_expression(T0, "T₀")), to_plain(as_expression(U, "the potential"))
+    if U.has(*plain.qdot):
+        raise LagrangeError(
+            "the potential depends on velocities; use lagrange_equations on the Lagrangian."
+        )
+    phi = [to_plain(f) for f in _forces_per_coordinate(forces, plain)]
+    q, v, n = plain.q, plain.qdot, len(plain.q)
+    dM = [M.diff(qk) for qk in q]
+    rheonomic = M.has(t) or b != sp.zeros(n, 1) or T0 != 0
+    F = []
+    for a in range(n):
+        terms = []
+        for j in range(n):
+            for k in range(j, n):
+                gamma = (dM[k][a, j] + dM[j][a, k] - dM[a][j, k]) / 2
+                if gamma != 0:
+                    terms.append((1 if j == k else 2) * gamma * v[j] * v[k])
+        if rheonomic:
+            for j in range(n):
+                coeff = M[a, j].diff(t) + b[a].diff(q[j]) - b[j].diff(q[a])
+                if coeff != 0:
+                    terms.append(coeff * v[j])
+            terms.append(b[a].diff(t) - T0.diff(q[a]))
+        terms.append(collect_parameters(U.diff(q[a]), q))
+        F.append(phi[a] - sp.Add(*terms))
+    return back(sp.Matrix(F))
+
+
+# --- generalized forces -----------------------------------------------------------------
 
 
 def generalized_forces(forces, positions, coords) -> list:
     """Φ_α = Σ_i F_i · ∂r_i/∂q_α: the generalized forces by virtual work  (§2-2).
 
     δW = Σ_i F_i · δr_i = Σ_α Φ_α δq_α, with δr_i = Σ_α ∂r_i/∂q_α δq_α at fixed t.
-    ``forces`` and ``positions`` hold one Cartesian vector per particle.
+    ``forces`` and ``positions`` hold one Cartesian vector per particle (a force may be
+    given as 0); ``coords`` are plain symbols or functions of t.
     """
     if isinstance(positions, sp.MatrixBase):
         positions = [positions]
@@ -334,38 +284,80 @@ def generalized_forces(forces, positions, coords) -> list:
             f"forces: give one force vector per particle ({len(positions)}), got {len(forces)}."
         )
     forces = [
-        sp.zeros(r.shape[0], 1)
-        if (not isinstance(f, bool) and isinstance(f, int | float | sp.Expr) and f == 0)
-        else as_position(f, what=f"force on particle {i}")
+        as_force(f, r.shape[0], what=f"force on particle {i}")
         for i, (f, r) in enumerate(zip(forces, positions, strict=True))
     ]
-    for i, (f, r) in enumerate(zip(forces, positions, strict=True)):
-        if f.shape != r.shape:
-            raise PositionError(
-                f"force on particle {i} has {f.shape[0]} components, its position {r.shape[0]}."
-            )
-    symbols, plain = _plain_or_functions(coords)
+    if isinstance(coords, PlainCoordinates):
+        symbols, plain = coords.q, None
+    else:
+        symbols, plain = plain_or_functions(coords)
     if plain is not None:
-        positions = [r.applyfunc(plain.plain) for r in positions]
-        forces = [f.applyfunc(plain.plain) for f in forces]
-    phi = []
-    for a in symbols:
-        total = sp.Add(
-            *[tidy((f.T * r.diff(a))[0]) for f, r in zip(forces, positions, strict=True)]
+        positions = [plain.plain(r) for r in positions]
+        forces = [plain.plain(f) for f in forces]
+    phi = [
+        collect_parameters(
+            sp.Add(*[_dot(f, r.diff(a)) for f, r in zip(forces, positions, strict=True)]),
+            symbols,
         )
-        phi.append(collect_parameters(total, symbols))
+        for a in symbols
+    ]
     return phi if plain is None else [plain.unplain(p) for p in phi]
+
+
+def variation(expr, coords, deltas):
+    """δf = Σ_α ∂f/∂q_α δq_α: the virtual differential, at fixed t  (§2-2).
+
+    ``expr`` is f(q, t) (a scalar or a Matrix, such as a position r_i); ``deltas`` holds the
+    virtual displacements δq_α, one per coordinate (symbols, or anything sympy multiplies).
+    There is no ∂f/∂t δt term: a virtual displacement is taken with the clock stopped.
+
+    >>> import sympy as sp
+    >>> from lagrange_lib import coordinates, polar
+    >>> r, phi = coordinates("r phi")
+    >>> dr, dphi = sp.symbols("delta_r delta_phi")
+    >>> variation(polar(r, phi), [r, phi], [dr, dphi])
+    Matrix([
+    [-delta_phi*r(t)*sin(phi(t)) + delta_r*cos(phi(t))],
+    [ delta_phi*r(t)*cos(phi(t)) + delta_r*sin(phi(t))]])
+    """
+    plain, to_plain, back = _plain(coords)
+    deltas = [sp.sympify(d) for d in as_sequence(deltas, "deltas")]
+    if len(deltas) != len(plain.q):
+        raise LagrangeError(
+            f"give one virtual displacement per coordinate ({len(plain.q)}), got {len(deltas)}."
+        )
+    if isinstance(expr, sp.MatrixBase):
+        return sp.Matrix(expr).applyfunc(lambda e: variation(e, coords, deltas))
+    f = to_plain(as_expression(expr, "the quantity to vary"))
+    if f.has(*plain.qdot):
+        raise LagrangeError("a variation is taken of f(q, t); this expression holds velocities.")
+    return back(sp.Add(*[sp.diff(f, q) * d for q, d in zip(plain.q, deltas, strict=True)]))
+
+
+# --- the energy function ----------------------------------------------------------------
 
 
 def energy_function(L, coords):
     """h = Σ_α p_α q̇_α − L with p_α = ∂L/∂q̇_α: the Jacobi integral  (§2-5).
 
-    dh/dt = −∂L/∂t on a motion, so h is conserved when L does not depend on t
-    explicitly; it equals E_c + U only when the transformation relations do not
-    depend on time (scleronomic) and U does not depend on velocities.
+    dh/dt = −∂L/∂t + Σ_α Φ_α q̇_α on a motion, so h is conserved when L does not depend on t
+    explicitly and no generalized force does work; it equals E_c + U only when the
+    transformation relations do not depend on time (scleronomic) and U does not depend on
+    velocities.
     """
-    L = _check_expression(L, "the Lagrangian")
-    plain = PlainCoordinates.of(coords)
-    Lp = plain.plain(L)
-    h = sp.Add(*[sp.diff(Lp, v) * v for v in plain.qdot]) - Lp
-    return plain.unplain(h)
+    L = as_expression(L, "the Lagrangian")
+    plain, to_plain, back = _plain(coords)
+    Lp = to_plain(L)
+    return back(sp.Add(*[sp.diff(Lp, v) * v for v in plain.qdot]) - Lp)
+
+
+def energy_function_from_parts(M, T0, U, coords):
+    """h = T₂ − T₀ + U for L = T₂ + T₁ + T₀ − U(q, t)  (Euler's theorem on homogeneous functions).
+
+    Σ_α q̇_α ∂T_k/∂q̇_α = k T_k for the part T_k of degree k in the velocities, so
+    Σ p q̇ − L = 2T₂ + T₁ − (T₂ + T₁ + T₀ − U) = T₂ − T₀ + U, with T₂ = ½ q̇ᵀ M q̇.
+    """
+    plain, to_plain, back = _plain(coords)
+    v = sp.Matrix(plain.qdot)
+    M = to_plain(sp.Matrix(M))
+    return back((v.T * M * v)[0] / 2 - to_plain(sp.sympify(T0)) + to_plain(sp.sympify(U)))

@@ -19,6 +19,10 @@ class PositionError(LagrangeError):
     """A particle position (transformation relation) has the wrong shape or content."""
 
 
+class MassError(LagrangeError):
+    """A particle's mass is not a positive, finite number or symbol."""
+
+
 class ConstraintError(LagrangeError):
     """A constraint or a Pfaffian form is malformed or inconsistent."""
 

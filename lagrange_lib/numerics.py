@@ -1,282 +1,388 @@
 """From equations to numbers: generated right-hand sides, integration, trajectories.
 
 This module knows nothing of :class:`~lagrange_lib.system.System`: it takes the equations
-of motion M(q, t) q̈ = F(q, q̇, t) as sympy matrices on plain symbols and turns them
-into Python code for ``scipy.integrate.solve_ivp``:
+of motion M(q, t) q̈ = F(q, q̇, t) as sympy matrices on plain symbols (a :class:`ModelSpec`)
+and turns them into Python code for ``scipy.integrate.solve_ivp``:
 
     y = [q_1 … q_n, q̇_1 … q̇_n],   rhs(t, y) = [q̇, q̈],   q̈ = M⁻¹ F.
 
-Code is generated once per set of equations (the parameters stay symbolic in the
-code, so new parameter values cost nothing), with the common subexpressions of M and
-F computed once. For up to three coordinates the accelerations are solved symbolically
-and generated directly; beyond, the code builds M and F and calls a linear solver.
-Each model has a scalar path (``math`` on floats, for one state) and a vectorised
-path (``numpy`` on arrays, for an ensemble of states at once).
+Code is generated once per set of equations, in four steps that the JavaScript generator
+(:mod:`lagrange_lib.javascript`) shares:
+
+1. :func:`check_symbols`: every symbol is a coordinate, a velocity, a parameter or t;
+2. :func:`canonical_symbols`: q, q̇ and the parameters renamed ``_q0…``, ``_v0…``, ``_p0…``;
+3. :func:`model_functions`: which functions are written, each a name, its arguments and
+   the expressions it returns (the accelerations solved symbolically for up to
+   :data:`SOLVE_SYMBOLICALLY_UP_TO` coordinates, beyond them M and F for a linear solve;
+   the energy function h, its scale (T, U), the power dh/dt of the forces);
+4. :func:`common_subexpressions`: the shared subexpressions and results of one function,
+   printed by a sympy code printer; the Python writer below puts a signature and a return
+   around them (as ``lambdify`` does), the JavaScript writer its own.
+
+The parameters stay arguments of an outer factory, so new parameter values only re-bind
+(:meth:`ModelCode.bind`). Each model has a scalar path (``math`` on floats, for one state)
+and a vectorised path (``numpy`` on arrays, for an ensemble of states at once). The
+generated source is registered with :mod:`linecache`, so a traceback shows its lines.
 """
 
 from __future__ import annotations
 
 import itertools
+import linecache
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
+from typing import Any, NamedTuple
 
 import numpy as np
 import sympy as sp
 from scipy.integrate import solve_ivp
+from sympy.printing.codeprinter import CodePrinter
 from sympy.printing.numpy import NumPyPrinter
 from sympy.printing.pycode import PythonCodePrinter
 
 from .coordinates import t
 from .errors import LagrangeError, ParameterError, SingularMassMatrixError, StateError
 
-__all__ = ["CodeModel", "Model", "Trajectory", "generate", "simulate", "simulate_ensemble"]
-
-_counter = itertools.count()
+__all__ = [
+    "ModelSpec",
+    "ModelCode",
+    "BoundModel",
+    "PointsCode",
+    "BoundPoints",
+    "Trajectory",
+    "generate",
+    "generate_points",
+    "simulate",
+    "simulate_ensemble",
+    "bind_parameters",
+    "SOLVE_SYMBOLICALLY_UP_TO",
+    "DEFAULT_METHOD",
+    "DEFAULT_RTOL",
+    "DEFAULT_ATOL",
+]
 
 #: Up to this many coordinates the accelerations are solved symbolically.
 SOLVE_SYMBOLICALLY_UP_TO = 3
 
+#: Defaults that keep the double pendulum's energy drift below 1e-9 over 20 s.
+DEFAULT_METHOD = "DOP853"
+DEFAULT_RTOL = 1e-11
+DEFAULT_ATOL = 1e-11
 
-# --- code generation ---------------------------------------------------------------
-
-
-def _printers():
-    python = PythonCodePrinter({"fully_qualified_modules": True})
-    numpy = NumPyPrinter({"fully_qualified_modules": True})
-    return python, numpy
+_counter = itertools.count()
 
 
-def _body(exprs, printer, indent="        "):
-    """Lines computing the common subexpressions, and the printed results."""
-    replacements, reduced = sp.cse(
-        list(exprs), symbols=sp.numbered_symbols("_x"), optimizations="basic"
-    )
-    lines = [f"{indent}{printer.doprint(s)} = {printer.doprint(e)}" for s, e in replacements]
-    return lines, [printer.doprint(e) for e in reduced]
+# --- what is generated -------------------------------------------------------------------
 
 
-def _compile_source(source: str, name: str):
-    namespace = {"math": math, "numpy": np}
-    code = compile(source, f"<lagrange_lib generated {name} {next(_counter)}>", "exec")
-    exec(code, namespace)  # noqa: S102 - the source is generated from sympy expressions
-    return namespace
+@dataclass(frozen=True)
+class ModelSpec:
+    """M q̈ = F on plain symbols, and the quantities evaluated along a motion.
 
-
-@dataclass
-class CodeModel:
-    """Generated code of one set of equations of motion, parameters still symbolic.
-
-    ``bind(values)`` gives a :class:`Model` for numeric parameter values.
+    ``q``, ``qdot``: the plain symbols of the coordinates and velocities; ``parameters``:
+    the symbols that stay arguments; ``names``: the coordinates' names. ``solved``: q̈
+    already solved (used for up to :data:`SOLVE_SYMBOLICALLY_UP_TO` coordinates).
+    ``energy``: h(q, q̇, t); ``kinetic`` and ``potential``: T and U, whose ranges along a
+    motion set its characteristic energy; ``power``: dh/dt on a motion,
+    Σ Φ_α q̇_α − ∂L/∂t (``None`` when it vanishes identically).
     """
 
-    n: int
-    coordinate_names: tuple
+    M: sp.Matrix
+    F: sp.Matrix
+    q: tuple
+    qdot: tuple
     parameters: tuple
-    source: str
-    solved: bool
-    _factory: object = field(repr=False)
-    has_work: bool = False
+    names: tuple[str, ...]
+    solved: sp.Matrix | None = None
+    energy: sp.Expr | None = None
+    kinetic: sp.Expr | None = None
+    potential: sp.Expr | None = None
+    power: sp.Expr | None = None
 
-    def bind(self, values: Sequence[float]) -> Model:
-        functions = self._factory(*[float(v) for v in values])
-        return Model(self, tuple(float(v) for v in values), *functions)
+    @property
+    def n(self) -> int:
+        """The number of coordinates."""
+        return len(self.q)
 
 
-def generate(
-    M: sp.Matrix,
-    F: sp.Matrix,
-    q: Sequence[sp.Symbol],
-    qdot: Sequence[sp.Symbol],
-    parameters: Sequence[sp.Symbol],
-    *,
-    energy: sp.Expr | None = None,
-    scale: tuple[sp.Expr, sp.Expr] | None = None,
-    power: sp.Expr | None = None,
-    positions: Sequence[sp.Matrix] = (),
-    solved: sp.Matrix | None = None,
-    names: Sequence[str] | None = None,
-) -> CodeModel:
-    """Generate the code of M q̈ = F (plain symbols q, q̇, t and ``parameters``).
+@dataclass(frozen=True)
+class Canonical:
+    """The generated code's own names: ``_q0…`` for q, ``_v0…`` for q̇, ``_p0…`` for parameters."""
 
-    ``energy``: h(q, q̇, t) evaluated along trajectories; ``scale``: (T, U), whose
-    ranges set the characteristic energy of the drift; ``power``: dh/dt on a motion
-    (Σ Φ_α q̇_α − ∂L/∂t), integrated alongside so that the energy balance can be checked;
-    ``positions``: r_i(q, t) for drawings; ``solved``: q̈ already solved, if at hand.
+    q: tuple
+    v: tuple
+    p: tuple
+    rename: dict
+
+    def __call__(self, expr):
+        """expr in the generated code's names."""
+        return sp.sympify(expr).xreplace(self.rename)
+
+
+class FunctionSpec(NamedTuple):
+    """One generated function: its name, what it reads, its kind and its expressions.
+
+    ``reads``: "state" (t and y = [q, q̇]) or "configuration" (t and q). ``kind``:
+    "solved" (returns [q̇, q̈] from the solved accelerations), "linear" (the n² entries of M
+    then the n of F, for a linear solve) or "values" (returns the expressions as they are).
     """
-    n = len(q)
-    names = tuple(names or (str(s) for s in q))
-    exprs = [*M, *F]
-    if solved is not None:
-        exprs.extend(solved)
-    for extra in (energy, power, *(scale or ())):
-        if extra is not None:
-            exprs.append(extra)
-    for r in positions:
-        exprs.extend(r)
-    undefined = set().union(*(sp.sympify(e).atoms(sp.core.function.AppliedUndef) for e in exprs))
+
+    name: str
+    reads: str
+    kind: str
+    expressions: tuple
+
+
+def check_symbols(expressions: Sequence, allowed: set) -> None:
+    """Refuse undefined functions and symbols that are not coordinates or parameters."""
+    exprs = [sp.sympify(e) for e in expressions]
+    undefined = set().union(*(e.atoms(sp.core.function.AppliedUndef) for e in exprs))
     if undefined:
         raise ParameterError(
             "cannot compute with the undefined function(s) "
             f"{', '.join(sorted(map(str, undefined)))}; give them explicitly "
             "(e.g. a potential U = k*r**2/2 instead of U(r))."
         )
-    allowed = set(q) | set(qdot) | set(parameters) | {t}
-    stray = set().union(*(sp.sympify(e).free_symbols for e in exprs)) - allowed
+    stray = set().union(*(e.free_symbols for e in exprs)) - allowed - {t}
     if stray:
         raise ParameterError(
-            f"symbol(s) {', '.join(sorted(map(str, stray)))} are not coordinates or parameters."
+            f"symbol(s) {', '.join(sorted(map(str, stray)))} are not coordinates or parameters; "
+            "give each a value among the parameters, or make it a coordinate."
         )
 
-    qs = sp.symbols(f"_q0:{n}", real=True)
-    vs = sp.symbols(f"_v0:{n}", real=True)
-    ps = sp.symbols(f"_p0:{len(parameters)}", real=True)
+
+def canonical_symbols(q: Sequence, qdot: Sequence, parameters: Sequence) -> Canonical:
+    """The renaming of q, q̇ and the parameters to the generated code's names."""
+    qs = tuple(sp.Symbol(f"_q{i}", real=True) for i in range(len(q)))
+    vs = tuple(sp.Symbol(f"_v{i}", real=True) for i in range(len(qdot)))
+    ps = tuple(sp.Symbol(f"_p{i}", real=True) for i in range(len(parameters)))
     rename = dict(zip(q, qs, strict=True)) | dict(zip(qdot, vs, strict=True))
     rename |= dict(zip(parameters, ps, strict=True))
+    return Canonical(qs, vs, ps, rename)
 
-    def ren(e):
-        return sp.sympify(e).xreplace(rename)
 
-    python, numpy = _printers()
-    unpack_q = ", ".join(map(str, qs)) + ("," if n == 1 else "")
-    unpack_v = ", ".join(map(str, vs)) + ("," if n == 1 else "")
-    head = [f"def factory({', '.join(map(str, ps))}{',' if len(ps) == 1 else ''}):"]
-    src = list(head)
+def model_functions(spec: ModelSpec) -> list[FunctionSpec]:
+    """The functions a model is made of, in canonical symbols (shared by every backend)."""
+    canon = canonical_symbols(spec.q, spec.qdot, spec.parameters)
+    out = []
+    if spec.solved is not None:
+        out.append(FunctionSpec("rhs", "state", "solved", tuple(map(canon, spec.solved))))
+    else:
+        out.append(FunctionSpec("rhs", "state", "linear", tuple(map(canon, [*spec.M, *spec.F]))))
+    for name, expr in (("energy", spec.energy), ("power", spec.power)):
+        if expr is not None:
+            out.append(FunctionSpec(name, "state", "values", (canon(expr),)))
+    if spec.kinetic is not None and spec.potential is not None:
+        scale = (canon(spec.kinetic), canon(spec.potential))
+        out.append(FunctionSpec("scale", "state", "values", scale))
+    return out
 
-    use_solved = solved is not None
-    # Scalar right-hand side.
-    if use_solved:
-        lines, outs = _body([ren(e) for e in solved], python)
-        src += [
-            "    def rhs(t, y):",
-            f"        {unpack_q} = y[:{n}]",
-            f"        {unpack_v} = y[{n}:]",
-            *lines,
-            f"        return [{', '.join(map(str, vs))}, {', '.join(outs)}]",
-        ]
-    else:
-        lines, outs = _body([ren(e) for e in [*M, *F]], python)
-        m_entries, f_entries = outs[: n * n], outs[n * n :]
-        rows = ", ".join("[" + ", ".join(m_entries[i * n : (i + 1) * n]) + "]" for i in range(n))
-        src += [
-            "    def rhs(t, y):",
-            f"        {unpack_q} = y[:{n}]",
-            f"        {unpack_v} = y[{n}:]",
-            *lines,
-            f"        _M = numpy.array([{rows}])",
-            f"        _F = numpy.array([{', '.join(f_entries)}])",
-            f"        return [{', '.join(map(str, vs))}, *numpy.linalg.solve(_M, _F).tolist()]",
-        ]
-    # Vectorised right-hand side: y has shape (2n, k).
-    if use_solved:
-        lines, outs = _body([ren(e) for e in solved], numpy)
-        src += [
-            "    def rhs_many(t, y):",
-            f"        {unpack_q} = y[:{n}]",
-            f"        {unpack_v} = y[{n}:]",
-            "        _one = numpy.ones(y.shape[1:])",
-            *lines,
-            f"        return numpy.stack([{', '.join(f'{v} * _one' for v in vs)}, "
-            f"{', '.join(f'({o}) * _one' for o in outs)}])",
-        ]
-    else:
-        lines, outs = _body([ren(e) for e in [*M, *F]], numpy)
-        m_entries, f_entries = outs[: n * n], outs[n * n :]
-        src += [
-            "    def rhs_many(t, y):",
-            f"        {unpack_q} = y[:{n}]",
-            f"        {unpack_v} = y[{n}:]",
-            "        _one = numpy.ones(y.shape[1:])",
-            *lines,
-            "        _M = numpy.stack(["
-            + ", ".join(f"({e}) * _one" for e in m_entries)
-            + "], axis=-1)",
-            f"        _M = _M.reshape(_one.shape + ({n}, {n}))",
-            "        _F = numpy.stack(["
-            + ", ".join(f"({e}) * _one" for e in f_entries)
-            + "], axis=-1)",
-            "        _a = numpy.linalg.solve(_M, _F[..., None])[..., 0]",
-            f"        return numpy.concatenate([y[{n}:], numpy.moveaxis(_a, -1, 0)])",
-        ]
-    # Vectorised scalar observables: energy, its scale, power; positions.
-    for name, expr in (("energy", energy), ("power", power)):
-        if expr is None:
-            src += [f"    {name} = None"]
-            continue
-        lines, (out,) = _body([ren(expr)], numpy)
-        src += [
-            f"    def {name}(t, y):",
-            f"        {unpack_q} = y[:{n}]",
-            f"        {unpack_v} = y[{n}:]",
-            *lines,
-            f"        return ({out}) * numpy.ones(numpy.shape(y)[1:]) * numpy.ones(numpy.shape(t))",
-        ]
-    if scale is None:
-        src += ["    scale = None"]
-    else:
-        lines, outs = _body([ren(e) for e in scale], numpy)
-        src += [
-            "    def scale(t, y):",
-            f"        {unpack_q} = y[:{n}]",
-            f"        {unpack_v} = y[{n}:]",
-            "        _one = numpy.ones(numpy.shape(y)[1:]) * numpy.ones(numpy.shape(t))",
-            *lines,
-            f"        return numpy.stack([({outs[0]}) * _one, ({outs[1]}) * _one])",
-        ]
-    if positions:
-        flat = [ren(c) for r in positions for c in r]
-        dim = positions[0].shape[0]
-        lines, outs = _body(flat, numpy)
-        src += [
-            "    def positions(t, q):",
-            f"        {unpack_q} = q[:{n}]",
-            "        _one = numpy.ones(numpy.shape(q)[1:]) * numpy.ones(numpy.shape(t))",
-            *lines,
-            "        _r = numpy.stack([" + ", ".join(f"({o}) * _one" for o in outs) + "], axis=-1)",
-            f"        return _r.reshape(_one.shape + ({len(positions)}, {dim}))",
-        ]
-    else:
-        src += ["    positions = None"]
-    src += ["    return rhs, rhs_many, energy, power, scale, positions"]
-    source = "\n".join(src) + "\n"
-    namespace = _compile_source(source, "model")
-    return CodeModel(
-        n=n,
-        coordinate_names=names,
-        parameters=tuple(parameters),
-        source=source,
-        solved=use_solved,
-        _factory=namespace["factory"],
-        has_work=power is not None,
+
+def common_subexpressions(expressions: Sequence, printer: CodePrinter):
+    """([(name, code)] of the shared subexpressions, [code] of the results), printed."""
+    replacements, reduced = sp.cse(
+        list(expressions), symbols=sp.numbered_symbols("_x"), optimizations="basic"
     )
+    assignments = [(printer.doprint(s), printer.doprint(e)) for s, e in replacements]
+    return assignments, [printer.doprint(e) for e in reduced]
 
 
-# --- a compiled model ----------------------------------------------------------------
+# --- the Python writer ----------------------------------------------------------------------
 
 
-class Model:
-    """Equations of motion with numbers in: ``rhs(t, y)`` for ``solve_ivp``.
+def _python_printer() -> PythonCodePrinter:
+    return PythonCodePrinter({"fully_qualified_modules": True})
 
-    ``y = [q…, q̇…]`` is a flat float array of length 2n; ``rhs`` returns dy/dt as a flat
-    float array. ``rhs`` also accepts an array of shape (2n, k) — k states at once — and
-    returns the same shape. ``energy(y, t)`` gives the energy function h; ``positions(y, t)``
-    the Cartesian positions of every particle, shape (N, dim) (or (k, N, dim)).
+
+def _numpy_printer() -> NumPyPrinter:
+    return NumPyPrinter({"fully_qualified_modules": True})
+
+
+def _unpack(names: Sequence, source: str) -> str:
+    """`a, b, = source`: one line that unpacks a sequence into the generated names."""
+    return f"{', '.join(map(str, names))}, = {source}"
+
+
+def _python_function(fn: FunctionSpec, n: int, vectorised: bool, canon: Canonical) -> list[str]:
+    """The lines of one generated Python function (inside the factory)."""
+    printer = _numpy_printer() if vectorised else _python_printer()
+    name = fn.name + ("_many" if vectorised else "")
+    arg = "y" if fn.reads == "state" else "q"
+    lines = [f"def {name}(t, {arg}):"]
+    if n:
+        lines.append(_unpack(canon.q, f"{arg}[:{n}]"))
+    if fn.reads == "state" and n:
+        lines.append(_unpack(canon.v, f"y[{n}:{2 * n}]"))
+    assignments, results = common_subexpressions(fn.expressions, printer)
+    lines += [f"{s} = {e}" for s, e in assignments]
+    velocities = ", ".join(map(str, canon.v))
+    if not vectorised:
+        if fn.kind == "solved":
+            lines.append(f"return [{velocities}, {', '.join(results)}]")
+        elif fn.kind == "linear":
+            rows = ", ".join("[" + ", ".join(results[i * n : (i + 1) * n]) + "]" for i in range(n))
+            lines += [
+                f"_M = numpy.array([{rows}])",
+                f"_F = numpy.array([{', '.join(results[n * n :])}])",
+                f"return [{velocities}, *numpy.linalg.solve(_M, _F).tolist()]",
+            ]
+        else:
+            lines.append(f"return [{', '.join(results)}]")
+        return lines
+    # Vectorised: y (or q) has shape (2n, k) or (2n,), t a number or shape (k,).
+    lines.append(f"_one = numpy.ones(numpy.shape({arg})[1:]) * numpy.ones(numpy.shape(t))")
+    stacked = ", ".join(f"({r}) * _one" for r in results)
+    if fn.kind == "solved":
+        moving = ", ".join(f"{v} * _one" for v in canon.v)
+        lines.append(f"return numpy.stack([{moving}, {stacked}])")
+    elif fn.kind == "linear":
+        m_entries = ", ".join(f"({r}) * _one" for r in results[: n * n])
+        f_entries = ", ".join(f"({r}) * _one" for r in results[n * n :])
+        lines += [
+            f"_M = numpy.stack([{m_entries}], axis=-1).reshape(_one.shape + ({n}, {n}))",
+            f"_F = numpy.stack([{f_entries}], axis=-1)",
+            "_a = numpy.linalg.solve(_M, _F[..., None])[..., 0]",
+            f"return numpy.concatenate([y[{n}:{2 * n}] * _one, numpy.moveaxis(_a, -1, 0)])",
+        ]
+    else:
+        lines.append(f"return numpy.stack([{stacked}])")
+    return lines
+
+
+def _write_factory(functions: Sequence[tuple[FunctionSpec, bool]], n: int, canon: Canonical):
+    """`def factory(_p0, …):` holding every function, returning them by name."""
+    params = ", ".join(map(str, canon.p)) + ("," if len(canon.p) == 1 else "")
+    lines = [f"def factory({params}):"]
+    names = []
+    for fn, vectorised in functions:
+        body = _python_function(fn, n, vectorised, canon)
+        lines.append("    " + body[0])
+        lines += ["        " + line for line in body[1:]]
+        names.append(fn.name + ("_many" if vectorised else ""))
+    lines.append("    return {" + ", ".join(f"{k!r}: {k}" for k in names) + "}")
+    return "\n".join(lines) + "\n"
+
+
+def _compile_source(source: str, what: str) -> Callable:
+    """exec the generated factory; its source is registered so tracebacks can show it."""
+    filename = f"<lagrange_lib generated {what} {next(_counter)}>"
+    linecache.cache[filename] = (len(source), None, source.splitlines(True), filename)
+    namespace: dict[str, Any] = {"math": math, "numpy": np}
+    exec(compile(source, filename, "exec"), namespace)  # the source is generated from sympy
+    return namespace["factory"]
+
+
+# --- generated models -------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class ModelCode:
+    """The generated code of one model, its parameters still symbolic (not bound).
+
+    ``bind(values)`` gives a :class:`BoundModel` for numeric parameter values; ``source``
+    is the generated Python (a factory of the parameters returning every function).
     """
 
-    def __init__(self, code: CodeModel, values, rhs, rhs_many, energy, power, scale, positions):
+    spec: ModelSpec = field(repr=False)
+    source: str = field(repr=False)
+    factory: Callable = field(repr=False)
+
+    @property
+    def n(self) -> int:
+        """The number of coordinates."""
+        return self.spec.n
+
+    @property
+    def coordinate_names(self) -> tuple[str, ...]:
+        """The coordinates' names, in the order of the state."""
+        return self.spec.names
+
+    @property
+    def parameters(self) -> tuple:
+        """The parameter symbols, in the order ``bind`` takes their values."""
+        return self.spec.parameters
+
+    @property
+    def solved(self) -> bool:
+        """True when the accelerations were solved symbolically (no linear solve at run time)."""
+        return self.spec.solved is not None
+
+    @property
+    def has_work(self) -> bool:
+        """True when h changes along a motion (forces do work, or L depends on t)."""
+        return self.spec.power is not None
+
+    def bind(self, values: Sequence[float], points: BoundPoints | None = None) -> BoundModel:
+        """The model with numbers for its parameters (in the order of ``parameters``)."""
+        numbers = tuple(float(v) for v in values)
+        return BoundModel(self, numbers, self.factory(*numbers), points)
+
+
+def generate(spec: ModelSpec) -> ModelCode:
+    """Generate the Python code of a model (see the module's docstring for the steps)."""
+    exprs = [*spec.M, *spec.F]
+    if spec.solved is not None:
+        exprs.extend(spec.solved)
+    observables = (spec.energy, spec.power, spec.kinetic, spec.potential)
+    exprs.extend(e for e in observables if e is not None)
+    check_symbols(exprs, set(spec.q) | set(spec.qdot) | set(spec.parameters))
+    canon = canonical_symbols(spec.q, spec.qdot, spec.parameters)
+    chosen = []
+    for fn in model_functions(spec):
+        if fn.name == "rhs":
+            chosen.append((fn, False))
+            if spec.power is not None:
+                chosen.append((_with_power(fn, spec, canon), False))
+        chosen.append((fn, True))
+    source = _write_factory(chosen, spec.n, canon)
+    return ModelCode(spec, source, _compile_source(source, "model"))
+
+
+def _with_power(rhs: FunctionSpec, spec: ModelSpec, canon: Canonical) -> FunctionSpec:
+    """rhs extended by dh/dt, for integrating the work of the forces alongside the motion."""
+    if rhs.kind == "solved":
+        return FunctionSpec("rhs_work", "state", "solved", (*rhs.expressions, canon(spec.power)))
+    # A linear rhs returns [q̇, q̈]; the power is appended by the caller (see simulate).
+    return FunctionSpec("power_scalar", "state", "values", (canon(spec.power),))
+
+
+class BoundModel:
+    """Equations of motion with numbers in: ``rhs(t, y)`` for ``solve_ivp``.
+
+    Parameters
+    ----------
+    code : ModelCode
+        The generated code.
+    values : tuple of float
+        The parameter values, in the order of ``code.parameters``.
+    functions : dict
+        The generated functions bound to these values.
+    points : BoundPoints, optional
+        The particle positions, bound to the same values.
+
+    Notes
+    -----
+    ``y = [q…, q̇…]`` is a flat float array of shape (2n,); ``rhs`` returns dy/dt of the same
+    shape. ``rhs`` also accepts an array of shape (2n, k), k states at once, and returns
+    that shape. ``energy(y, t)`` gives h, shape () or (k,); ``positions(y, t)`` the Cartesian
+    positions of every particle, shape (N, dim), or (k, N, dim) for states (2n, k).
+    """
+
+    def __init__(self, code: ModelCode, values: tuple, functions: dict, points=None):
         self.code = code
         self.n = code.n
         self.coordinate_names = code.coordinate_names
         self.parameter_values = dict(zip(map(str, code.parameters), values, strict=True))
-        self._rhs, self._rhs_many = rhs, rhs_many
-        self._energy, self._power, self._scale, self._positions = energy, power, scale, positions
+        self.functions = functions
+        self._points = points
 
     def rhs(self, time, y):
         """dy/dt = [q̇, q̈] at time ``time`` for the state y = [q, q̇] (flat, or shape (2n, k))."""
         y = np.asarray(y, dtype=float)
         if y.ndim == 1:
             try:
-                return np.array(self._rhs(time, y.tolist()), dtype=float)
+                return np.array(self.functions["rhs"](time, y.tolist()), dtype=float)
             except np.linalg.LinAlgError:
                 raise SingularMassMatrixError(
                     f"the mass matrix is singular at the state {y.tolist()}."
@@ -286,49 +392,50 @@ class Model:
                     f"the mass matrix is singular at the state {y.tolist()} (division by zero)."
                 ) from None
         try:
-            return self._rhs_many(time, y)
+            return self.functions["rhs_many"](time, y)
         except np.linalg.LinAlgError:
             raise SingularMassMatrixError(
                 "the mass matrix is singular at one of the states."
             ) from None
 
-    def rhs_flat_ensemble(self, k: int):
+    def rhs_flat_ensemble(self, k: int) -> Callable:
         """rhs for k copies stacked in one flat vector of length 2n·k (layout (2n, k))."""
         shape = (2 * self.n, k)
-        many = self._rhs_many
+        many = self.functions["rhs_many"]
 
         def rhs(time, y):
             return many(time, y.reshape(shape)).ravel()
 
         return rhs
 
+    def _observable(self, name: str, y, time):
+        y = np.asarray(y, dtype=float)
+        return self.functions[f"{name}_many"](np.asarray(time, dtype=float), y)
+
     def energy(self, y, time=0.0):
         """The energy function h(q, q̇, t) at the state(s) y (shape (2n,) or (2n, m))."""
-        if self._energy is None:
+        if "energy_many" not in self.functions:
             raise LagrangeError("this model was compiled without an energy function.")
-        y = np.asarray(y, dtype=float)
-        return self._energy(np.asarray(time, dtype=float), y)
+        return self._observable("energy", y, time)[0]
 
     def power(self, y, time=0.0):
         """dh/dt along a motion: Σ Φ_α q̇_α − ∂L/∂t (zero for a conservative, scleronomic system)."""
-        if self._power is None:
+        if "power_many" not in self.functions:
             return np.zeros(np.shape(y)[1:]) * np.zeros(np.shape(time))
-        return self._power(np.asarray(time, dtype=float), np.asarray(y, dtype=float))
+        return self._observable("power", y, time)[0]
 
     def energy_scale(self, y, time=0.0):
         """(T, U) at the state(s) y, used for the characteristic energy of a trajectory."""
-        if self._scale is None:
+        if "scale_many" not in self.functions:
             raise LagrangeError("this model was compiled without kinetic and potential energy.")
-        return self._scale(np.asarray(time, dtype=float), np.asarray(y, dtype=float))
+        return self._observable("scale", y, time)
 
     def positions(self, y, time=0.0):
         """Cartesian positions: shape (N, dim) for one state, (m, N, dim) for states (2n, m)."""
-        if self._positions is None:
+        if self._points is None:
             raise LagrangeError("this model was compiled without particle positions.")
-        y = np.asarray(y, dtype=float)
-        q = y[: self.n]
-        out = self._positions(np.asarray(time, dtype=float), q)
-        return out
+        q = np.asarray(y, dtype=float)[: self.n]
+        return self._points(q, time)
 
     def check_state(self, y) -> np.ndarray:
         """y as a flat float array of length 2n, or a clear error."""
@@ -351,22 +458,113 @@ class Model:
 
     def __repr__(self) -> str:
         params = ", ".join(f"{k}={v:g}" for k, v in self.parameter_values.items())
-        return f"Model(coordinates ({', '.join(self.coordinate_names)}); {params})"
+        return f"BoundModel(coordinates ({', '.join(self.coordinate_names)}); {params})"
 
 
-# --- trajectories ----------------------------------------------------------------------
+# --- generated points -------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class PointsCode:
+    """Generated code of a list of points r_k(q, t) (particle positions, drawn points) and sizes.
+
+    ``bind(values)`` gives a :class:`BoundPoints`. ``sizes`` are scalar expressions of the
+    parameters (radii of drawn circles), evaluated once per binding.
+    """
+
+    points: tuple = field(repr=False)
+    sizes: tuple = field(repr=False)
+    q: tuple = field(repr=False)
+    parameters: tuple
+    dimension: int
+    source: str = field(repr=False)
+    factory: Callable = field(repr=False)
+
+    def bind(self, values: Sequence[float]) -> BoundPoints:
+        """The points with numbers for the parameters (in the order of ``parameters``)."""
+        numbers = tuple(float(v) for v in values)
+        return BoundPoints(self, self.factory(*numbers))
+
+
+def generate_points(
+    points: Sequence[sp.Matrix],
+    q: Sequence,
+    parameters: Sequence,
+    sizes: Sequence = (),
+    *,
+    dimension: int | None = None,
+) -> PointsCode:
+    """Generate the vectorised code of points r_k(q, t) (all of one dimension) and of sizes."""
+    points = tuple(sp.Matrix(r) for r in points)
+    sizes = tuple(sp.sympify(s) for s in sizes)
+    dims = {r.shape[0] for r in points} | ({dimension} if dimension is not None else set())
+    if len(dims) > 1:
+        raise LagrangeError(f"points of different dimensions {sorted(dims)} cannot be stacked.")
+    dimension = dims.pop() if dims else 0
+    check_symbols([*(c for r in points for c in r), *sizes], set(q) | set(parameters))
+    canon = canonical_symbols(q, (), parameters)
+    functions = []
+    if points:
+        flat = tuple(canon(c) for r in points for c in r)
+        functions.append((FunctionSpec("points", "configuration", "values", flat), True))
+    if sizes:
+        functions.append(
+            (FunctionSpec("sizes", "configuration", "values", tuple(map(canon, sizes))), False)
+        )
+    source = _write_factory(functions, len(q), canon)
+    factory = _compile_source(source, "points")
+    return PointsCode(points, sizes, tuple(q), tuple(parameters), dimension, source, factory)
+
+
+class BoundPoints:
+    """Points with numbers in: ``bound(q, t)`` → array (P, dim), or (k, P, dim) for q (n, k)."""
+
+    def __init__(self, code: PointsCode, functions: dict):
+        self.code = code
+        self._points = functions.get("points_many")
+        n = len(code.q)
+        self.sizes = (
+            np.array(functions["sizes"](0.0, [0.0] * n), dtype=float)
+            if "sizes" in functions
+            else np.zeros(0)
+        )
+
+    def __call__(self, q, time=0.0) -> np.ndarray:
+        """The points at configuration(s) q, shape (n,) or (n, k), and time(s)."""
+        q = np.asarray(q, dtype=float)
+        count, dim = len(self.code.points), self.code.dimension
+        if self._points is None:
+            return np.zeros((*q.shape[1:], 0, dim))
+        flat = self._points(np.asarray(time, dtype=float), q)  # (count·dim, …)
+        return np.moveaxis(flat, 0, -1).reshape(*flat.shape[1:], count, dim)
+
+
+# --- trajectories ------------------------------------------------------------------------------
 
 
 @dataclass
 class Trajectory:
     """A computed motion: times, coordinates, velocities, energy and positions.
 
-    ``q`` and ``qdot`` have shape (n, m) like ``solve_ivp``'s ``y``; ``positions`` has
-    shape (m, N, dim). ``work`` is the change of h that the generalized forces (and an
-    explicit time dependence of L) account for, ∫(Σ Φ_α q̇_α − ∂L/∂t) dt, so that
-    ``energy − energy[0] − work`` is integration error alone. ``energy_drift`` is its
-    largest size divided by a characteristic energy of the motion (the largest kinetic
-    energy plus the range of the potential), not by h₀, which may be zero.
+    Attributes
+    ----------
+    t : ndarray, shape (m,)
+        The times.
+    q, qdot : ndarray, shape (n, m)
+        Coordinates and velocities, like ``solve_ivp``'s ``y``.
+    energy : ndarray, shape (m,)
+        The energy function h along the motion.
+    work : ndarray, shape (m,)
+        ∫(Σ Φ_α q̇_α − ∂L/∂t) dt from the start: the change of h the forces (and an
+        explicit time dependence of L) account for, so that ``energy − energy[0] − work``
+        is integration error alone.
+    energy_drift : float
+        The largest size of that error divided by ``characteristic_energy``.
+    characteristic_energy : float
+        The largest kinetic energy plus the range of the potential along the motion (not h₀,
+        which may be zero).
+    positions : ndarray, shape (m, N, dim)
+        Cartesian positions of the N particles.
     """
 
     t: np.ndarray
@@ -379,11 +577,12 @@ class Trajectory:
     positions: np.ndarray
     coordinate_names: tuple
     nfev: int
-    model: Model = field(repr=False)
-    solution: object = field(repr=False)
+    model: BoundModel = field(repr=False)
+    solution: Any = field(repr=False)
 
     @property
     def y(self) -> np.ndarray:
+        """The states [q; q̇], shape (2n, m)."""
         return np.vstack([self.q, self.qdot])
 
     def resample(self, times) -> Trajectory:
@@ -392,26 +591,31 @@ class Trajectory:
         if self.solution.sol is None:
             raise LagrangeError("this trajectory has no dense output to resample.")
         y = self.solution.sol(times)
-        return _trajectory(
-            self.model, times, y[: 2 * self.model.n], y[2 * self.model.n :], self.solution
-        )
+        n = self.model.n
+        return _trajectory(self.model, times, y[: 2 * n], y[2 * n :], self.solution)
 
 
-def _trajectory(model: Model, times, y, extra, solution) -> Trajectory:
+def characteristic_energy(T: np.ndarray, U: np.ndarray) -> float:
+    """E = max T + (max U − min U) along a motion: the scale of its energy drift."""
+    return float(np.max(np.abs(T)) + (np.max(U) - np.min(U)))
+
+
+def _trajectory(model: BoundModel, times, y, extra, solution) -> Trajectory:
     n = model.n
-    energy = model.energy(y, times) if model._energy is not None else np.full(times.shape, np.nan)
+    has_energy = "energy_many" in model.functions
+    energy = model.energy(y, times) if has_energy else np.full(times.shape, np.nan)
     work = extra[0] if model.code.has_work and len(extra) else np.zeros_like(times)
-    if model._scale is not None:
-        T, U = model.energy_scale(y, times)
-        scale = float(np.max(np.abs(T)) + (np.max(U) - np.min(U)))
-    else:
-        scale = 0.0
+    scale = (
+        characteristic_energy(*model.energy_scale(y, times))
+        if "scale_many" in model.functions
+        else 0.0
+    )
     if not scale > 0:
         scale = float(max(np.max(np.abs(energy)), 1.0)) if np.all(np.isfinite(energy)) else 1.0
     balance = energy - energy[0] - (work - work[0])
     drift = float(np.max(np.abs(balance)) / scale) if np.all(np.isfinite(balance)) else float("inf")
     positions = (
-        model.positions(y, times) if model._positions is not None else np.empty((len(times), 0, 0))
+        model.positions(y, times) if model._points is not None else np.empty((len(times), 0, 0))
     )
     return Trajectory(
         t=times,
@@ -445,14 +649,26 @@ def _check_span(t_span, t_eval):
     return (t0, t1), t_eval
 
 
-#: Defaults that keep the double pendulum's energy drift below 1e-9 over 20 s.
-DEFAULT_METHOD = "DOP853"
-DEFAULT_RTOL = 1e-11
-DEFAULT_ATOL = 1e-11
+def _integrand(model: BoundModel) -> tuple[Callable, bool]:
+    """(rhs for solve_ivp, whether it carries the work of the forces as a last component)."""
+    functions, n = model.functions, model.n
+    if not model.code.has_work:
+        base = functions["rhs"]
+        return (lambda time, y: base(time, y.tolist())), False
+    if "rhs_work" in functions:
+        combined = functions["rhs_work"]
+        return (lambda time, y: combined(time, y.tolist())), True
+    base, power = functions["rhs"], functions["power_scalar"]
+
+    def rhs(time, y):
+        state = y[: 2 * n].tolist()
+        return [*base(time, state), *power(time, state)]
+
+    return rhs, True
 
 
 def simulate(
-    model: Model,
+    model: BoundModel,
     initial,
     t_span,
     t_eval=None,
@@ -463,52 +679,48 @@ def simulate(
 ) -> Trajectory:
     """Integrate the model from the flat state ``initial`` over ``t_span`` with ``solve_ivp``.
 
-    Energy-conserving defaults (DOP853, rtol = atol = 1e-11). Extra keyword arguments go
-    to ``solve_ivp``. Returns a :class:`Trajectory` (dense output kept for resampling).
+    Parameters
+    ----------
+    model : BoundModel
+        A compiled model (``System.compile``).
+    initial : array_like, shape (2n,)
+        The state [q…, q̇…] at ``t_span[0]``.
+    t_span : (float, float)
+        Start and end time.
+    t_eval : array_like, shape (m,), optional
+        Times at which to report the motion (default: the solver's own steps).
+    method, rtol, atol
+        As for ``solve_ivp``; the defaults (DOP853, 1e-11) conserve energy to ~1e-10.
+    **options
+        Passed on to ``solve_ivp``.
+
+    Returns
+    -------
+    Trajectory
+        The motion, with its energy balance; dense output is kept for ``resample``.
     """
     y0 = model.check_state(initial)
     t_span, t_eval = _check_span(t_span, t_eval)
-    n = model.n
-    if model.code.has_work:
-        base, power = model._rhs, model._power
-
-        def rhs(time, y):
-            state = y[: 2 * n]
-            dy = base(time, state.tolist())
-            return [*dy, float(power(time, state))]
-
+    rhs, with_work = _integrand(model)
+    if with_work:
         y0 = np.concatenate([y0, [0.0]])
-    else:
-        base = model._rhs
-
-        def rhs(time, y):
-            return base(time, y.tolist())
-
     try:
         sol = solve_ivp(
-            rhs,
-            t_span,
-            y0,
-            method=method,
-            t_eval=t_eval,
-            rtol=rtol,
-            atol=atol,
-            dense_output=True,
-            **options,
-        )
+            rhs, t_span, y0, method=method, t_eval=t_eval, rtol=rtol, atol=atol,
+            dense_output=True, **options,
+        )  # fmt: skip
     except np.linalg.LinAlgError:
         raise SingularMassMatrixError(
             "the mass matrix became singular during the motion."
         ) from None
     if sol.status < 0:
         raise LagrangeError(f"the integration failed: {sol.message}")
-    times = sol.t
-    y = sol.y
-    return _trajectory(model, times, y[: 2 * n], y[2 * n :], sol)
+    n = model.n
+    return _trajectory(model, sol.t, sol.y[: 2 * n], sol.y[2 * n :], sol)
 
 
 def simulate_ensemble(
-    model: Model,
+    model: BoundModel,
     initial,
     t_span,
     t_eval=None,
@@ -516,11 +728,23 @@ def simulate_ensemble(
     rtol: float = 1e-9,
     atol: float = 1e-9,
     **options,
-):
-    """Integrate k initial states at once, as one vectorised system; ``initial`` has shape (k, 2n).
+) -> tuple[np.ndarray, np.ndarray]:
+    """Integrate k initial states at once, as one vectorised system.
 
-    Returns (t, Y) with Y of shape (k, 2n, m). One step size serves all members, so the
-    tolerance applies to the whole ensemble.
+    Parameters
+    ----------
+    model : BoundModel
+        A compiled model.
+    initial : array_like, shape (k, 2n)
+        One initial state per member.
+    t_span, t_eval, method, rtol, atol, **options
+        As for :func:`simulate`. One step size serves all members, so the tolerance
+        applies to the whole ensemble.
+
+    Returns
+    -------
+    t : ndarray, shape (m,)
+    Y : ndarray, shape (k, 2n, m)
     """
     Y0 = np.asarray(initial, dtype=float)
     n = model.n

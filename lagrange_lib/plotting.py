@@ -1,13 +1,10 @@
 """Figures and animations drawn from a System, so that a figure and its equations cannot disagree.
 
-A catalogue system carries a *sketch*: a list of drawing primitives whose points are
-particle indices, fixed points, or sympy vectors in the coordinates and t (a moving
-pivot). Every drawing evaluates those points from the system's own relations.
-
-    ("rod", a, b)        a rigid massless rod          ("spring", a, b)   a coil spring
-    ("rope", a, b)       a taut rope                   ("pulley", c, r)   a pulley wheel
-    ("support", a)       a fixed support (hatched)     ("track", a, b)    a rail or guide
-    ("circle", c, r)     a hoop or guide circle
+A system carries a sketch (:mod:`lagrange_lib.sketch`): rods, springs, ropes, pulleys and
+supports whose points are particles, fixed points or points moving with the coordinates.
+Every drawing evaluates those points with the system's own generated code
+(:meth:`~lagrange_lib.system.System.drawing`), and each primitive draws itself on the
+matplotlib pen of this module.
 """
 
 from __future__ import annotations
@@ -15,6 +12,7 @@ from __future__ import annotations
 import contextlib
 import re
 from collections.abc import Mapping, Sequence
+from typing import Any
 
 import matplotlib as mpl
 import matplotlib.pyplot as plt
@@ -22,14 +20,14 @@ import numpy as np
 import sympy as sp
 from matplotlib import animation as mpl_animation
 
-from .coordinates import t
+from .coordinates import tex_name
 from .errors import LagrangeError
+from .numerics import bind_parameters
 
 __all__ = [
     "STYLE",
     "book_style",
     "ConfigurationDrawing",
-    "tex_name",
     "draw_configuration",
     "plot_time_series",
     "plot_phase_portrait",
@@ -52,7 +50,7 @@ STYLE = {
     "trace": {"color": "#d62728", "linewidth": 0.9, "alpha": 0.6, "zorder": 1},
 }
 
-_RC = {
+_RC: dict[str, Any] = {
     "figure.dpi": 100,
     "savefig.dpi": 100,
     "axes.grid": True,
@@ -76,85 +74,54 @@ def book_style():
     being shown.)
     """
     plt.get_backend()  # settle the backend before anything is changed
-    saved = {key: mpl.rcParams[key] for key in _RC}
-    mpl.rcParams.update(_RC)
+    params: dict[str, Any] = mpl.rcParams  # type: ignore[assignment]
+    saved = {key: params[key] for key in _RC}
+    params.update(_RC)
     try:
         yield
     finally:
-        mpl.rcParams.update(saved)
+        params.update(saved)
 
 
-# --- evaluating a sketch -------------------------------------------------------------
+# --- drawing a sketch -------------------------------------------------------------------
 
 
-def _view(system):
-    view = getattr(system, "view", None) or {}
-    axes = tuple(view.get("axes", (0, 1) if system.dimension == 2 else (0, 2)))
-    y_down = bool(view.get("y_down", False))
-    return axes, y_down
+class _MatplotlibPen:
+    """The pen the sketch primitives draw on: artists made on the first frame, moved after."""
 
+    def __init__(self, ax, axes: tuple[int, int]):
+        self.ax, self.axes = ax, axes
+        self.artists: list = []
+        self._next = 0
 
-def _default_sketch(system):
-    if system.dimension == 2:
-        steps = [("support", (0, 0))]
-        previous = (0, 0)
-        for i in range(len(system.particles)):
-            steps.append(("rod", previous, i))
-            previous = i
-        return steps
-    return []
+    def start(self):
+        self._next = 0
 
+    def _artist(self, make):
+        if self._next == len(self.artists):
+            self.artists.append(make())
+        artist = self.artists[self._next]
+        self._next += 1
+        return artist
 
-class _Points:
-    """Evaluates the points a sketch refers to, for many states at once."""
+    def line(self, style, points):
+        points = np.asarray(points)
+        artist = self._artist(lambda: self.ax.plot([], [], **STYLE[style])[0])
+        artist.set_data(points[:, 0], points[:, 1])
 
-    def __init__(self, system, parameters: Mapping):
-        self.system = system
-        values = system._numeric_parameters(parameters)
-        self.values = values
-        self._cache = {}
+    def circle(self, style, centre, radius):
+        def make():
+            patch = mpl.patches.Circle((0, 0), radius, **STYLE[style])
+            self.ax.add_patch(patch)
+            return patch
 
-    def __call__(self, ref, q, times, positions):
-        """ref → array (m, dim) for states q (n, m) at times (m,)."""
-        m = q.shape[1]
-        if isinstance(ref, int | np.integer):
-            return positions[:, int(ref), :]
-        if isinstance(ref, sp.MatrixBase):
-            key = id(ref)
-            if key not in self._cache:
-                plain = self.system._plain
-                expr = ref.applyfunc(plain.plain).subs(self.values)
-                self._cache[key] = sp.lambdify([plain.q, t], list(expr), "numpy")
-            out = self._cache[key](list(q), times)
-            return np.stack(
-                [np.broadcast_to(np.asarray(c, dtype=float), (m,)) for c in out], axis=-1
-            )
-        point = np.array([self.scalar(c) for c in ref], dtype=float)
-        full = np.zeros(self.system.dimension)
-        full[: point.size] = point
-        return np.broadcast_to(full, (m, self.system.dimension))
+        artist = self._artist(make)
+        artist.center = (float(centre[0]), float(centre[1]))
+        artist.set_radius(float(radius))
 
-    def scalar(self, value):
-        if isinstance(value, sp.Basic):
-            return float(sp.sympify(value).subs(self.values))
-        return float(value)
-
-
-def _spring_path(a, b, coils=8, width=0.06):
-    """A zig-zag from a to b (2-vectors)."""
-    d = b - a
-    length = np.hypot(*d)
-    if length == 0:
-        return np.array([a, b])
-    u = d / length
-    nrm = np.array([-u[1], u[0]])
-    s = np.linspace(0, 1, 2 * coils + 3)
-    offsets = np.zeros_like(s)
-    offsets[2:-2] = np.where(np.arange(2, len(s) - 2) % 2 == 0, 1, -1) * width * max(length, 0.3)
-    ends = 0.1
-    s = np.concatenate([[0], ends + (1 - 2 * ends) * np.linspace(0, 1, len(s) - 2), [1]])
-    offsets = np.concatenate([[0], offsets[1:-1], [0]])
-    return a + np.outer(s * length, u) + np.outer(offsets, nrm)
+    def marker(self, style, point):
+        artist = self._artist(lambda: self.ax.plot([], [], linestyle="none", **STYLE[style])[0])
+        artist.set_data([point[0]], [point[1]])
 
 
 class ConfigurationDrawing:
@@ -162,21 +129,17 @@ class ConfigurationDrawing:
 
     def __init__(self, system, parameters, q, times, ax, labels=None, trace=False):
         self.system, self.ax = system, ax
-        self.axes, self.y_down = _view(system)
+        self.axes = system.view.axes_for(system.dimension)
+        self.y_down = system.view.y_down
+        self.pen = _MatplotlibPen(ax, self.axes)
         self._states(parameters, q, times)
-        sketch = getattr(system, "sketch", None) or _default_sketch(system)
-        self.items = []
-        for item in sketch:
-            kind, *args = item
-            self.items.append((kind, args, self._make(kind, args)))
-        masses = np.array([self.points.scalar(m) for m in system.masses])
-        self.hidden = set((getattr(system, "view", None) or {}).get("hide", []))
+        N = len(system.particles)
+        masses = np.array([float(sp.sympify(m).subs(self._values)) for m in system.masses])
+        self.hidden = set(system.view.hide)
         self.sizes = 40 + 110 * (masses / masses.max()) ** (2 / 3)
-        self.mass_artist = ax.scatter(
-            np.zeros(len(masses)), np.zeros(len(masses)), s=self.sizes, **STYLE["mass"]
-        )
+        self.mass_artist = ax.scatter(np.zeros(N), np.zeros(N), s=self.sizes, **STYLE["mass"])
         self.labels = []
-        for i in range(len(masses)):
+        for i in range(N):
             text = labels[i] if labels is not None else f"$m_{{{i + 1}}}$"
             if text and i not in self.hidden:
                 self.labels.append(
@@ -186,7 +149,7 @@ class ConfigurationDrawing:
                 self.labels.append(None)
         self.trace_artists = []
         if trace:
-            for _ in range(len(masses)):
+            for _ in range(N):
                 (line,) = ax.plot([], [], **STYLE["trace"])
                 self.trace_artists.append(line)
         self._frame_limits()
@@ -194,72 +157,32 @@ class ConfigurationDrawing:
 
     def _states(self, parameters, q, times):
         system = self.system
-        self.points = _Points(system, parameters)
+        values = bind_parameters(system.parameters, parameters)
+        self._values = dict(zip(system.parameters, values, strict=True))
+        self.layout, points, self.radii = system.drawing(parameters)
         q = np.atleast_2d(np.asarray(q, dtype=float))
         if q.shape[0] != system.dof:
             q = q.T
         self.q = q
         self.times = np.broadcast_to(np.asarray(times, dtype=float), (q.shape[1],))
-        drawn = (getattr(system, "view", None) or {}).get("positions")
-        if drawn is not None:
-            # The view draws the particles somewhere else (a hoop in its own turning plane).
-            self.positions = np.stack([self.points(r, q, self.times, None) for r in drawn], axis=1)
-        elif system.is_scleronomic:
-            self.positions = system.positions_at(parameters, q.T)
-        else:
-            self.positions = np.stack(
-                [
-                    system.positions_at(parameters, qi, ti)
-                    for qi, ti in zip(q.T, self.times, strict=True)
-                ]
-            )
+        a, b = self.axes
+        self.points = points(q, self.times)[..., [a, b]]  # (m, N + P, 2) in the view's plane
+        self.positions = self.points[:, list(self.layout.particles), :]
 
     def set_states(self, parameters, q, times):
         """Show new states (and parameter values) with the same artists; returns them."""
         self._states(parameters, q, times)
-        for kind, args, artist in self.items:
-            if kind in ("pulley", "circle"):
-                artist.set_radius(self.points.scalar(args[1]))
         self._frame_limits()
         return self.update(0)
 
-    def _xy(self, points):
-        a, b = self.axes
-        return points[..., a], points[..., b]
-
-    def _make(self, kind, args):
-        ax = self.ax
-        if kind in ("rod", "rope", "track", "spring"):
-            (line,) = ax.plot([], [], **STYLE[kind])
-            return line
-        if kind == "support":
-            (line,) = ax.plot([], [], linestyle="none", **STYLE["support"])
-            return line
-        if kind == "pulley":
-            patch = mpl.patches.Circle((0, 0), self.points.scalar(args[1]), **STYLE["pulley"])
-            ax.add_patch(patch)
-            return patch
-        if kind == "circle":
-            patch = mpl.patches.Circle((0, 0), self.points.scalar(args[1]), **STYLE["circle"])
-            ax.add_patch(patch)
-            return patch
-        raise LagrangeError(f"unknown sketch primitive {kind!r}.")
-
-    def _evaluate(self, ref):
-        return self.points(ref, self.q, self.times, self.positions)
-
     def _frame_limits(self):
-        clouds = [self.positions.reshape(-1, self.system.dimension)]
-        for kind, args, _ in self.items:
-            for ref in args[:2] if kind not in ("pulley", "circle") else args[:1]:
-                clouds.append(self._evaluate(ref))
-            if kind in ("pulley", "circle"):
-                c = self._evaluate(args[0])
-                r = self.points.scalar(args[1])
-                clouds.append(c + r)
-                clouds.append(c - r)
+        clouds = [self.points.reshape(-1, 2)]
+        for _, points, sizes in self.layout.items:
+            if sizes:  # a circle: its centre is its first point, its radius its first size
+                centre, radius = self.points[:, points[0], :], self.radii[sizes[0]]
+                clouds += [centre + radius, centre - radius]
         cloud = np.vstack(clouds)
-        x, y = self._xy(cloud)
+        x, y = cloud[:, 0], cloud[:, 1]
         cx, cy = (x.max() + x.min()) / 2, (y.max() + y.min()) / 2
         half = max(x.max() - x.min(), y.max() - y.min()) / 2 * 1.15 + 0.05
         self.ax.set_xlim(cx - half, cx + half)
@@ -274,23 +197,12 @@ class ConfigurationDrawing:
         self.ax.set_ylabel(f"${label}$ (downward)" if self.y_down else f"${label}$")
 
     def update(self, i):
-        for kind, args, artist in self.items:
-            if kind in ("rod", "rope", "track"):
-                a, b = self._evaluate(args[0])[i], self._evaluate(args[1])[i]
-                xs, ys = self._xy(np.array([a, b]))
-                artist.set_data(xs, ys)
-            elif kind == "spring":
-                a, b = self._evaluate(args[0])[i], self._evaluate(args[1])[i]
-                pa, pb = np.array(self._xy(a)), np.array(self._xy(b))
-                path = _spring_path(pa, pb)
-                artist.set_data(path[:, 0], path[:, 1])
-            elif kind == "support":
-                x, y = self._xy(self._evaluate(args[0])[i])
-                artist.set_data([x], [y])
-            elif kind in ("pulley", "circle"):
-                x, y = self._xy(self._evaluate(args[0])[i])
-                artist.center = (x, y)
-        x, y = self._xy(self.positions[i])
+        """Show state i; returns the artists (for matplotlib's animation)."""
+        self.pen.start()
+        frame = self.points[i]
+        for primitive, points, sizes in self.layout.items:
+            primitive.draw(self.pen, [frame[k] for k in points], self.radii[list(sizes)])
+        x, y = self.positions[i, :, 0], self.positions[i, :, 1]
         self.mass_artist.set_offsets(np.column_stack([x, y]))
         if self.hidden:
             alpha = [0.0 if k in self.hidden else 1.0 for k in range(len(x))]
@@ -299,9 +211,8 @@ class ConfigurationDrawing:
             if label is not None:
                 label.xy = (xx, yy)
         for k, line in enumerate(self.trace_artists):
-            px, py = self._xy(self.positions[: i + 1, k])
-            line.set_data(px, py)
-        return [a for _, _, a in self.items] + [self.mass_artist, *self.trace_artists]
+            line.set_data(self.positions[: i + 1, k, 0], self.positions[: i + 1, k, 1])
+        return [*self.pen.artists, self.mass_artist, *self.trace_artists]
 
 
 def draw_configuration(
@@ -320,8 +231,8 @@ def draw_configuration(
     """
     if ax is None:
         _, ax = plt.subplots(figsize=(4, 4))
-    q = np.asarray(q, dtype=float).reshape(system.dof, 1)
-    ConfigurationDrawing(system, parameters, q, [time], ax, labels=labels)
+    states = np.asarray(q, dtype=float).reshape(system.dof, 1)
+    ConfigurationDrawing(system, parameters, states, [time], ax, labels=labels)
     return ax
 
 
@@ -331,15 +242,6 @@ def _labels(trajectory, names=None):
         if names is not None
         else [f"${tex_name(n)}$" for n in trajectory.coordinate_names]
     )
-
-
-def tex_name(name: str) -> str:
-    """LaTeX for a coordinate name: 'phi1' → '\\phi_{1}', 'x' → 'x'."""
-    greek = {"phi", "theta", "psi", "alpha", "beta", "omega", "rho", "varphi", "chi", "eta"}
-    base = name.rstrip("0123456789")
-    index = name[len(base) :]
-    base_tex = f"\\{base}" if base in greek else base
-    return f"{base_tex}_{{{index}}}" if index else base_tex
 
 
 def plot_time_series(trajectory, *, ax=None, which=None, velocities=False, labels=None):
@@ -433,7 +335,7 @@ def animate(
             fig, frame, frames=frames, interval=1000 / fps, blit=False
         )
     plt.close(fig)
-    anim._lagrange_frames = frames
+    anim._lagrange_frames = frames  # type: ignore[attr-defined]
     return anim
 
 

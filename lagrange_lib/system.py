@@ -2,13 +2,16 @@
 
 A :class:`System` is built from particle positions r_i(q, t) in Cartesian
 components — the transformation relations of §2-1 — and from them everything
-else follows:
+else follows, each by one function of :mod:`lagrange_lib.equations`:
 
-    ∂r_i/∂q_α (Jacobians)  →  ṙ_i = Σ_α ∂r_i/∂q_α q̇_α + ∂r_i/∂t
-    E_c = ½ Σ_i m_i ṙ_i² = ½ q̇ᵀ M q̇ + bᵀ q̇ + T₀,    M_αβ = Σ_i m_i ∂r_i/∂q_α · ∂r_i/∂q_β
-    L = E_c − U,   Φ_α = Σ_i F_i · ∂r_i/∂q_α,   M q̈ = F (Christoffel symbols of M)
+    kinetic_energy_parts   E_c = ½ q̇ᵀ M q̇ + bᵀ q̇ + T₀
+    generalized_forces     Φ_α = Σ_i F_i · ∂r_i/∂q_α
+    christoffel_forcing    M q̈ = F
+    energy_function_from_parts   h = T₂ − T₀ + U
 
-Every quantity is computed once, on first use, and cached.
+Each property computes its quantity once, on first use, on plain symbols (see
+``lagrange_lib._plain``), and hands it back in q(t), q̇(t), q̈(t). ``compile`` and
+``simulate`` turn the equations into numbers through :mod:`lagrange_lib.numerics`.
 """
 
 from __future__ import annotations
@@ -20,30 +23,38 @@ from functools import cached_property
 import numpy as np
 import sympy as sp
 
-from .coordinates import as_expression, as_position, as_sequence, check_coordinates, t
+from ._plain import PlainCoordinates
+from ._simplify import is_zero
+from .coordinates import as_expression, as_force, as_position, as_sequence, check_coordinates, t
 from .equations import (
-    PlainCoordinates,
-    collect_parameters,
-    is_zero,
+    christoffel_forcing,
+    energy_function,
+    energy_function_from_parts,
+    generalized_forces,
+    kinetic_energy_parts,
     lagrange_equations,
     linear_in_accelerations,
     solve_jointly,
-    tidy,
 )
-from .errors import LagrangeTypeError, ParameterError, PositionError, StateError
+from .errors import LagrangeTypeError, MassError, PositionError, StateError
 from .numerics import (
     DEFAULT_ATOL,
     DEFAULT_METHOD,
     DEFAULT_RTOL,
     SOLVE_SYMBOLICALLY_UP_TO,
-    CodeModel,
-    Model,
+    BoundModel,
+    BoundPoints,
+    ModelCode,
+    ModelSpec,
+    PointsCode,
     Trajectory,
     bind_parameters,
     generate,
+    generate_points,
 )
 from .numerics import simulate as _simulate
 from .numerics import simulate_ensemble as _simulate_ensemble
+from .sketch import Layout, Primitive, View, chain, layout
 
 __all__ = ["Particle", "System"]
 
@@ -67,7 +78,7 @@ class Particle:
             or mass.is_extended_real is False
             or mass.has(sp.oo, -sp.oo, sp.I)
         ):
-            raise PositionError(f"mass {mass} must be a positive, finite number or symbol.")
+            raise MassError(f"mass {mass} must be a positive, finite number or symbol.")
         object.__setattr__(self, "mass", mass)
         object.__setattr__(self, "position", as_position(position, what="particle position"))
 
@@ -75,18 +86,24 @@ class Particle:
 class System:
     """A mechanical system of point masses described by generalized coordinates  (§2-1 to §2-7).
 
-    ``particles``: the :class:`Particle` s, whose positions are the transformation
-    relations r_i(q, t). ``coordinates``: the generalized coordinates q_α (functions of
-    :data:`~lagrange_lib.coordinates.t`). ``potential``: U(q, t). ``forces``: one Cartesian force
-    vector per particle for the non-conservative part (or ``None``).
-
-    ``sketch`` and ``view`` only tell the figures how to draw the system (rods, springs,
-    pulleys; which Cartesian axes to show): see :mod:`lagrange_lib.plotting`.
+    Parameters
+    ----------
+    particles : Particle or sequence of Particle
+        The point masses; their positions are the transformation relations r_i(q, t).
+    coordinates : sequence of functions of t
+        The generalized coordinates q_α (made with :func:`~lagrange_lib.coordinates`).
+    potential : sympy expression, optional
+        U(q, t) (or a generalized potential U(q, q̇, t)).
+    forces : sequence of vectors, optional
+        One Cartesian force per particle for the non-conservative part (0 for none).
+    sketch : sequence of sketch primitives, optional
+        How the figures draw the system (:mod:`lagrange_lib.sketch`); by default, in the
+        plane, a chain of rods from the origin through the particles.
+    view : View, optional
+        Which axes the figures show, and how the particles are drawn.
     """
 
     def __init__(self, particles, coordinates, potential=0, forces=None, *, sketch=None, view=None):
-        self.sketch = list(sketch) if sketch is not None else None
-        self.view = dict(view) if view is not None else None
         if isinstance(particles, Particle):
             particles = [particles]
         particles = tuple(as_sequence(particles, "particles"))
@@ -109,15 +126,22 @@ class System:
         self.potential = as_expression(potential, "potential")
         self._check_positions()
         self.forces = self._check_forces(forces)
+        if view is not None and not isinstance(view, View):
+            raise LagrangeTypeError(f"view must be a lagrange_lib.sketch.View, got {view!r}.")
+        self.view = view if view is not None else View()
+        if sketch is None:
+            sketch = chain(len(particles)) if self.dimension == 2 else []
+        self.sketch: tuple[Primitive, ...] = tuple(as_sequence(sketch, "sketch"))
+        self._check_sketch()  # a malformed sketch is refused now, not at the first figure
 
     def _check_positions(self):
+        names = {str(c): c for c in self.coordinates}
         for i, p in enumerate(self.particles):
             stray = {
                 f
                 for f in p.position.atoms(sp.core.function.AppliedUndef)
                 if f not in self.coordinates
             }
-            names = {str(c): c for c in self.coordinates}
             twins = sorted(str(f) for f in stray if str(f) in names)
             if twins:
                 raise PositionError(
@@ -125,10 +149,10 @@ class System:
                     "than the coordinate of that name; make both with coordinates()."
                 )
             if stray:
-                names = ", ".join(sorted(map(str, stray)))
                 raise PositionError(
-                    f"position of particle {i} depends on {names}, which is not among the "
-                    f"coordinates {', '.join(map(str, self.coordinates))}; add it to them."
+                    f"position of particle {i} depends on {', '.join(sorted(map(str, stray)))}, "
+                    f"which is not among the coordinates {', '.join(map(str, self.coordinates))};"
+                    " add it to them."
                 )
             if p.position.has(sp.Derivative):
                 raise PositionError(
@@ -145,19 +169,9 @@ class System:
                 f"forces: give one force vector per particle ({len(self.particles)}), "
                 f"got {len(forces)}; use zeros for particles without one."
             )
-        out = []
-        for i, f in enumerate(forces):
-            if not isinstance(f, bool) and isinstance(f, int | float | sp.Expr) and f == 0:
-                out.append(sp.zeros(self.dimension, 1))
-                continue
-            vector = as_position(f, what=f"force on particle {i}")
-            if vector.shape[0] != self.dimension:
-                raise PositionError(
-                    f"force on particle {i} has {vector.shape[0]} components; the positions "
-                    f"have {self.dimension}."
-                )
-            out.append(vector)
-        return tuple(out)
+        return tuple(
+            as_force(f, self.dimension, what=f"force on particle {i}") for i, f in enumerate(forces)
+        )
 
     # --- what the transformation relations give at once -------------------------------
 
@@ -168,6 +182,7 @@ class System:
 
     @property
     def masses(self) -> tuple[sp.Expr, ...]:
+        """m_i for every particle."""
         return tuple(p.mass for p in self.particles)
 
     @property
@@ -181,24 +196,20 @@ class System:
 
     @cached_property
     def _plain_positions(self) -> tuple[sp.Matrix, ...]:
-        return tuple(r.applyfunc(self._plain.plain) for r in self.positions)
-
-    @cached_property
-    def _plain_jacobians(self) -> tuple[sp.Matrix, ...]:
-        return tuple(r.jacobian(self._plain.q) for r in self._plain_positions)
+        return tuple(self._plain.plain(r) for r in self.positions)
 
     @property
     def jacobians(self) -> tuple[sp.Matrix, ...]:
         """∂r_i/∂q_α for every particle: a (components × n) matrix each  (§2-2)."""
-        return tuple(J.applyfunc(self._plain.unplain) for J in self._plain_jacobians)
+        return tuple(self._plain.unplain(r.jacobian(self._plain.q)) for r in self._plain_positions)
 
     @property
     def velocities(self) -> tuple[sp.Matrix, ...]:
         """ṙ_i = Σ_α ∂r_i/∂q_α q̇_α + ∂r_i/∂t for every particle  (§2-2)."""
         qdot = sp.Matrix(self._plain.qdot)
         return tuple(
-            (J * qdot + r.diff(t)).applyfunc(self._plain.unplain)
-            for J, r in zip(self._plain_jacobians, self._plain_positions, strict=True)
+            self._plain.unplain(r.jacobian(self._plain.q) * qdot + r.diff(t))
+            for r in self._plain_positions
         )
 
     @cached_property
@@ -207,41 +218,22 @@ class System:
         return not any(r.has(t) for r in self._plain_positions)
 
     @cached_property
-    def _kinetic_parts(self):
-        """(M, b, T₀) on plain symbols, with E_c = ½ q̇ᵀ M q̇ + bᵀ q̇ + T₀."""
-        n = self.dof
-        J = self._plain_jacobians
-        v0 = [r.diff(t) for r in self._plain_positions]
-        q = self._plain.q
-        M = sp.zeros(n, n)
-        for a in range(n):
-            for b in range(a, n):
-                terms = [
-                    m * tidy((Ji[:, a].T * Ji[:, b])[0])
-                    for m, Ji in zip(self.masses, J, strict=True)
-                ]
-                M[a, b] = M[b, a] = collect_parameters(sp.Add(*terms), q)
-        bvec = sp.zeros(n, 1)
-        T0 = sp.Integer(0)
-        if not self.is_scleronomic:
-            for a in range(n):
-                terms = [
-                    m * tidy((Ji[:, a].T * w)[0])
-                    for m, Ji, w in zip(self.masses, J, v0, strict=True)
-                ]
-                bvec[a] = collect_parameters(sp.Add(*terms), q)
-            terms = [m * tidy((w.T * w)[0]) for m, w in zip(self.masses, v0, strict=True)]
-            T0 = collect_parameters(sp.Add(*terms), q) / 2
-        return M, bvec, T0
+    def _kinetic_parts(self) -> tuple[sp.Matrix, sp.Matrix, sp.Expr]:
+        return kinetic_energy_parts(self.masses, self._plain_positions, self._plain)
 
     @property
-    def metric(self) -> sp.Matrix:
-        """The mass matrix M(q, t), with E_c = ½ Σ M_αβ q̇_α q̇_β + …  (§2-6).
+    def mass_matrix(self) -> sp.Matrix:
+        """M(q, t), with E_c = ½ Σ M_αβ q̇_α q̇_β + …  (§2-6).
 
         M_αβ = Σ_i m_i ∂r_i/∂q_α · ∂r_i/∂q_β; for one particle M = m g with g the metric
         tensor of the coordinates.
         """
-        return self._kinetic_parts[0].applyfunc(self._plain.unplain)
+        return self._plain.unplain(self._kinetic_parts[0])
+
+    @property
+    def metric(self) -> sp.Matrix:
+        """The mass matrix, under the name the text's §2-6 suggests (an alias of mass_matrix)."""
+        return self.mass_matrix
 
     @property
     def kinetic_energy_parts(self) -> tuple[sp.Expr, sp.Expr, sp.Expr]:
@@ -250,17 +242,17 @@ class System:
         T₂ = ½ q̇ᵀ M q̇, T₁ = Σ_α b_α q̇_α with b_α = Σ_i m_i ∂r_i/∂q_α · ∂r_i/∂t, and
         T₀ = ½ Σ_i m_i (∂r_i/∂t)². T₁ and T₀ vanish for a scleronomic system.
         """
-        M, bvec, T0 = self._kinetic_parts
+        M, b, T0 = self._kinetic_parts
         v = sp.Matrix(self._plain.qdot)
-        T2 = (v.T * M * v)[0] / 2
-        T1 = (bvec.T * v)[0]
-        return tuple(self._plain.unplain(e) for e in (T2, T1, T0))
+        parts = ((v.T * M * v)[0] / 2, (b.T * v)[0], T0)
+        T2, T1, T0 = (self._plain.unplain(e) for e in parts)
+        return T2, T1, T0
 
     @cached_property
-    def _plain_kinetic(self):
-        M, bvec, T0 = self._kinetic_parts
+    def _plain_kinetic(self) -> sp.Expr:
+        M, b, T0 = self._kinetic_parts
         v = sp.Matrix(self._plain.qdot)
-        return (v.T * M * v)[0] / 2 + (bvec.T * v)[0] + T0
+        return (v.T * M * v)[0] / 2 + (b.T * v)[0] + T0
 
     @property
     def kinetic_energy(self) -> sp.Expr:
@@ -268,11 +260,11 @@ class System:
         return self._plain.unplain(self._plain_kinetic)
 
     @cached_property
-    def _plain_potential(self):
+    def _plain_potential(self) -> sp.Expr:
         return self._plain.plain(self.potential)
 
     @cached_property
-    def _plain_lagrangian(self):
+    def _plain_lagrangian(self) -> sp.Expr:
         return self._plain_kinetic - self._plain_potential
 
     @property
@@ -284,12 +276,8 @@ class System:
     def _plain_generalized_forces(self) -> tuple:
         if self.forces is None:
             return tuple(sp.Integer(0) for _ in self.coordinates)
-        forces = [f.applyfunc(self._plain.plain) for f in self.forces]
-        pairs = list(zip(forces, self._plain_jacobians, strict=True))
-        return tuple(
-            collect_parameters(sp.Add(*[tidy((f.T * J[:, a])[0]) for f, J in pairs]), self._plain.q)
-            for a in range(self.dof)
-        )
+        forces = [self._plain.plain(f) for f in self.forces]
+        return tuple(generalized_forces(forces, self._plain_positions, self._plain))
 
     @property
     def generalized_forces(self) -> tuple:
@@ -313,43 +301,19 @@ class System:
 
     @cached_property
     def _plain_equations_of_motion(self) -> tuple[sp.Matrix, sp.Matrix]:
-        """(M, F) on plain symbols with M q̈ = F.
-
-        F_α = Φ_α − Σ_βγ Γ_αβγ q̇_β q̇_γ − Σ_β (∂_t M_αβ + ∂_β b_α − ∂_α b_β) q̇_β
-              − ∂_t b_α + ∂_α T₀ − ∂_α U,
-        with the Christoffel symbols Γ_αβγ = ½ (∂_γ M_αβ + ∂_β M_αγ − ∂_α M_βγ).
-        """
         P = self._plain
         if self._velocity_dependent_potential:
-            eqs = lagrange_equations(self.lagrangian, self.coordinates, self.generalized_forces)
-            M, F = linear_in_accelerations(eqs, self.coordinates)
-            return M.applyfunc(P.plain), F.applyfunc(P.plain)
-        M, bvec, T0 = self._kinetic_parts
-        q, v, n = P.q, P.qdot, self.dof
-        dM = [M.diff(qk) for qk in q]
-        U = self._plain_potential
-        F = []
-        for a in range(n):
-            terms = []
-            for j in range(n):
-                for k in range(j, n):
-                    gamma = (dM[k][a, j] + dM[j][a, k] - dM[a][j, k]) / 2
-                    if gamma != 0:
-                        terms.append((1 if j == k else 2) * gamma * v[j] * v[k])
-            if not self.is_scleronomic:
-                for j in range(n):
-                    coeff = M[a, j].diff(t) + bvec[a].diff(q[j]) - bvec[j].diff(q[a])
-                    if coeff != 0:
-                        terms.append(coeff * v[j])
-                terms.append(bvec[a].diff(t) - T0.diff(q[a]))
-            terms.append(collect_parameters(U.diff(q[a]), q))
-            F.append(self._plain_generalized_forces[a] - sp.Add(*terms))
-        return M, sp.Matrix(F)
+            eqs = lagrange_equations(self._plain_lagrangian, P, self._plain_generalized_forces)
+            return linear_in_accelerations(eqs, P)
+        M, b, T0 = self._kinetic_parts
+        F = christoffel_forcing(M, b, T0, self._plain_potential, self._plain_generalized_forces, P)
+        return M, F
 
+    @property
     def equations_of_motion(self) -> tuple[sp.Matrix, sp.Matrix]:
         """(M, F) with M(q, t) q̈ = F(q, q̇, t): Lagrange's equations, linear in q̈  (§2-3)."""
         M, F = self._plain_equations_of_motion
-        return M.applyfunc(self._plain.unplain), F.applyfunc(self._plain.unplain)
+        return self._plain.unplain(M), self._plain.unplain(F)
 
     @property
     def equations(self) -> tuple:
@@ -375,14 +339,11 @@ class System:
     # --- first integrals -----------------------------------------------------------------
 
     @cached_property
-    def _plain_energy_function(self):
+    def _plain_energy_function(self) -> sp.Expr:
         if self._velocity_dependent_potential:
-            Lp = self._plain_lagrangian
-            return sp.Add(*[sp.diff(Lp, v) * v for v in self._plain.qdot]) - Lp
-        # Euler's theorem on homogeneous functions: Σ p q̇ − L = T₂ − T₀ + U.
+            return energy_function(self._plain_lagrangian, self._plain)
         M, _, T0 = self._kinetic_parts
-        v = sp.Matrix(self._plain.qdot)
-        return (v.T * M * v)[0] / 2 - T0 + self._plain_potential
+        return energy_function_from_parts(M, T0, self._plain_potential, self._plain)
 
     @property
     def energy_function(self) -> sp.Expr:
@@ -394,22 +355,20 @@ class System:
         return self._plain.unplain(self._plain_energy_function)
 
     @cached_property
-    def _explicitly_time_dependent(self) -> bool:
-        return not is_zero(sp.diff(self._plain_lagrangian, t))
+    def _plain_power(self) -> sp.Expr:
+        """dh/dt on a motion: Σ_α Φ_α q̇_α − ∂L/∂t."""
+        work = sp.Add(
+            *[f * v for f, v in zip(self._plain_generalized_forces, self._plain.qdot, strict=True)]
+        )
+        return work - sp.diff(self._plain_lagrangian, t)
 
     @cached_property
-    def _cyclic(self) -> tuple:
-        L = self._plain_lagrangian
-        return tuple(
-            c
-            for c, q in zip(self.coordinates, self._plain.q, strict=True)
-            if is_zero(sp.diff(L, q))
-        )
-
-    @property
     def cyclic_coordinates(self) -> tuple:
         """The coordinates absent from L (∂L/∂q_α = 0): their momenta are conserved  (§2-4)."""
-        return self._cyclic
+        L = self._plain_lagrangian
+        return tuple(
+            c for c, q in zip(self.coordinates, self._plain.q, strict=True) if is_zero(L.diff(q))
+        )
 
     @property
     def conserved_quantities(self) -> dict:
@@ -419,95 +378,80 @@ class System:
         ``h``, the energy function, when ∂L/∂t = 0 and there are no generalized forces.
         """
         out = {}
-        index = {c: i for i, c in enumerate(self.coordinates)}
-        for c in self._cyclic:
-            i = index[c]
+        for c in self.cyclic_coordinates:
+            i = self.coordinates.index(c)
             if is_zero(self._plain_generalized_forces[i]):
                 out[f"p_{c.func}"] = self.momenta[i]
-        no_forces = all(is_zero(f) for f in self._plain_generalized_forces)
-        if not self._explicitly_time_dependent and no_forces:
+        if is_zero(self._plain_power):
             out["h"] = self.energy_function
         return out
 
     @cached_property
     def parameters(self) -> tuple[sp.Symbol, ...]:
         """Every symbol other than t on which the system depends (masses, lengths, g …)."""
-        exprs = [*self.positions, *self.masses, self.potential]
-        if self.forces is not None:
-            exprs.extend(self.forces)
+        exprs = [*self.positions, *self.masses, self.potential, *(self.forces or ())]
         free = set().union(*(sp.sympify(e).free_symbols for e in exprs)) - {t}
         return tuple(sorted(free, key=str))
-
-    def _numeric_parameters(self, parameters: Mapping) -> dict:
-        """{symbol: float} for every parameter, validated by ``numerics.bind_parameters``."""
-        values = bind_parameters(self.parameters, parameters)
-        return dict(zip(self.parameters, values, strict=True))
-
-    @cached_property
-    def _position_function(self):
-        """r_i(q, t; parameters) compiled once with numpy, for drawing and inverse checks."""
-        plain = [sp.Dummy(str(c.func)) for c in self.coordinates]
-        matrix = sp.Matrix.hstack(*self.positions).T
-        matrix = matrix.subs(dict(zip(self.coordinates, plain, strict=True)))
-        return sp.lambdify([plain, t, list(self.parameters)], list(matrix), "numpy")
-
-    def positions_at(self, parameters: Mapping, q: Sequence[float], time: float = 0.0):
-        """Cartesian positions r_i(q, t) of every particle at the configuration(s) q.
-
-        ``q`` holds one value per coordinate, shape (n,), giving an array of shape
-        (N, dimension); or a batch of configurations, shape (k, n), giving (k, N, dimension).
-        """
-        values = self._numeric_parameters(parameters)
-        try:
-            q = np.asarray(q, dtype=float)
-            time = float(time)
-        except (TypeError, ValueError, OverflowError):
-            raise ParameterError(
-                f"a configuration is {self.dof} number(s) (one per coordinate "
-                f"{', '.join(map(str, self.coordinates))}) and a time, got q={q!r}, time={time!r}."
-            ) from None
-        if not np.all(np.isfinite(q)) or not np.isfinite(time):
-            raise ParameterError(f"the configuration q={q.tolist()} at time {time} is not finite.")
-        batch = q.ndim == 2
-        if q.ndim not in (1, 2) or q.shape[-1] != self.dof:
-            raise ParameterError(
-                f"a configuration gives {self.dof} coordinate value(s) "
-                f"({', '.join(map(str, self.coordinates))}); got an array of shape {q.shape}."
-            )
-        columns = q.T if batch else q
-        flat = self._position_function(list(columns), time, [values[p] for p in self.parameters])
-        k = q.shape[0] if batch else 1
-        out = np.stack([np.broadcast_to(np.asarray(c, dtype=float), (k,)) for c in flat], axis=-1)
-        out = out.reshape(k, len(self.particles), self.dimension)
-        return out if batch else out[0]
 
     # --- numbers ---------------------------------------------------------------------------
 
     @cached_property
-    def _code(self) -> CodeModel:
-        """The generated code of M q̈ = F, h, T, U, dh/dt and r_i; made once per system."""
+    def _model_code(self) -> ModelCode:
+        """The generated code of M q̈ = F, h, T, U and dh/dt; made once per system."""
         P = self._plain
         M, F = self._plain_equations_of_motion
         solved = self._plain_accelerations if self.dof <= SOLVE_SYMBOLICALLY_UP_TO else None
-        # dh/dt on a motion = Σ Φ_α q̇_α − ∂L/∂t: integrated alongside, it balances h.
-        power = sp.Add(
-            *[f * v for f, v in zip(self._plain_generalized_forces, P.qdot, strict=True)]
-        ) - sp.diff(self._plain_lagrangian, t)
-        return generate(
-            M,
-            F,
-            P.q,
-            P.qdot,
-            self.parameters,
-            energy=self._plain_energy_function,
-            scale=(self._plain_kinetic, self._plain_potential),
-            power=None if is_zero(power) else power,
-            positions=self._plain_positions,
+        power = self._plain_power
+        spec = ModelSpec(
+            M=M,
+            F=F,
+            q=P.q,
+            qdot=P.qdot,
+            parameters=self.parameters,
+            names=P.names,
             solved=solved,
-            names=[str(c.func) for c in self.coordinates],
+            energy=self._plain_energy_function,
+            kinetic=self._plain_kinetic,
+            potential=self._plain_potential,
+            power=None if is_zero(power) else power,
+        )
+        return generate(spec)
+
+    @cached_property
+    def _positions_code(self) -> PointsCode:
+        """The generated code of r_i(q, t): cheap, and separate from the dynamics."""
+        return generate_points(
+            self._plain_positions, self._plain.q, self.parameters, dimension=self.dimension
         )
 
-    def compile(self, parameters: Mapping) -> Model:
+    @cached_property
+    def _layout(self) -> Layout:
+        return layout(self.sketch, self.view, len(self.particles), self.dimension)
+
+    @cached_property
+    def _drawing_code(self) -> PointsCode:
+        points = [self._plain.plain(r) for r in self._layout.moving]
+        return generate_points(
+            points, self._plain.q, self.parameters, self._layout.sizes, dimension=self.dimension
+        )
+
+    def _check_sketch(self):
+        known = set(self.parameters) | {t}
+        for item in (*self._layout.moving, *self._layout.sizes):
+            stray = sp.sympify(item).free_symbols - known
+            undefined = {
+                f
+                for f in sp.sympify(item).atoms(sp.core.function.AppliedUndef)
+                if f not in self.coordinates
+            }
+            if stray or undefined:
+                names = ", ".join(sorted(map(str, stray | undefined)))
+                raise PositionError(
+                    f"the sketch uses {names}, which is neither a coordinate nor a parameter "
+                    "of the system; draw with the system's own symbols."
+                )
+
+    def compile(self, parameters: Mapping) -> BoundModel:
         """A numeric model for ``scipy.integrate.solve_ivp``: ``rhs(t, y)``, ``energy``, positions.
 
         ``parameters`` gives a number for every symbol of :attr:`parameters`, keyed by
@@ -519,7 +463,55 @@ class System:
         >>> model.rhs(0.0, [0.5, 0.0])
         array([ 0.        , -4.70316...])
         """
-        return self._code.bind(bind_parameters(self.parameters, parameters))
+        values = bind_parameters(self.parameters, parameters)
+        return self._model_code.bind(values, points=self._positions_code.bind(values))
+
+    def _bound_positions(self, parameters: Mapping) -> BoundPoints:
+        return self._positions_code.bind(bind_parameters(self.parameters, parameters))
+
+    def positions_at(self, parameters: Mapping, q: Sequence[float], time: float = 0.0):
+        """Cartesian positions r_i(q, t) of every particle at the configuration(s) q.
+
+        ``q`` holds one value per coordinate, shape (n,), giving an array of shape
+        (N, dimension); or a batch of configurations, shape (k, n), giving (k, N, dimension).
+        """
+        points = self._bound_positions(parameters)
+        configuration = self._configuration(q, time)
+        return points(configuration.T, float(time))
+
+    def _configuration(self, q, time) -> np.ndarray:
+        try:
+            q = np.asarray(q, dtype=float)
+            time = float(time)
+        except (TypeError, ValueError, OverflowError):
+            raise StateError(
+                f"a configuration is {self.dof} number(s) (one per coordinate "
+                f"{', '.join(map(str, self.coordinates))}) and a time, got q={q!r}, time={time!r}."
+            ) from None
+        if not np.all(np.isfinite(q)) or not np.isfinite(time):
+            raise StateError(f"the configuration q={q.tolist()} at time {time} is not finite.")
+        if q.ndim not in (1, 2) or q.shape[-1] != self.dof:
+            raise StateError(
+                f"a configuration gives {self.dof} coordinate value(s) "
+                f"({', '.join(map(str, self.coordinates))}); got an array of shape {q.shape}."
+            )
+        return q
+
+    def drawing(self, parameters: Mapping):
+        """(layout, drawn points) for figures: the sketch flattened and its points bound.
+
+        The points callable takes configurations q of shape (n, m) and times (m,) and gives
+        the array (m, N + P, dim) of the N particles followed by the sketch's P other points.
+        """
+        values = bind_parameters(self.parameters, parameters)
+        positions = self._positions_code.bind(values)
+        extra = self._drawing_code.bind(values)
+
+        def points(q, times):
+            q = np.asarray(q, dtype=float)
+            return np.concatenate([positions(q, times), extra(q, times)], axis=-2)
+
+        return self._layout, points, extra.sizes
 
     def initial_state(self, initial) -> np.ndarray:
         """A flat state [q…, q̇…] from a sequence, or from a dict keyed by coordinate and velocity.
@@ -527,25 +519,15 @@ class System:
         Dict keys are the coordinates (``phi`` or ``"phi"``) and velocities (``phi.diff(t)``
         or ``"phi_dot"``); a velocity left out is zero, a coordinate left out is an error.
         """
+        names = list(self._plain.names)
         if isinstance(initial, Mapping):
-            names = [str(c.func) for c in self.coordinates]
-            given = {}
-            for key, value in initial.items():
-                if isinstance(key, str):
-                    name = key
-                elif isinstance(key, sp.Derivative) and key.expr in self.coordinates:
-                    name = f"{key.expr.func}_dot"
-                elif key in self.coordinates:
-                    name = str(key.func)
-                else:
-                    name = str(key)
-                given[name] = value
-            known = set(names) | {f"{n}_dot" for n in names}
-            unknown = sorted(set(given) - known)
+            given = {self.state_name(key): value for key, value in initial.items()}
+            known = self.state_names
+            unknown = sorted(set(given) - set(known))
             if unknown:
                 raise StateError(
                     f"unknown initial value(s) for {', '.join(unknown)}; the state is "
-                    f"{', '.join(names)} and {', '.join(n + '_dot' for n in names)}."
+                    f"{', '.join(known)}."
                 )
             missing = [n for n in names if n not in given]
             if missing:
@@ -568,6 +550,22 @@ class System:
                 f"got shape {state.shape}."
             )
         return state
+
+    @property
+    def state_names(self) -> tuple[str, ...]:
+        """The names of the state's components: the coordinates, then ``<name>_dot``."""
+        names = self._plain.names
+        return (*names, *(f"{n}_dot" for n in names))
+
+    def state_name(self, key) -> str:
+        """The state name of a key: a coordinate or its name, a velocity q.diff(t) or "q_dot"."""
+        if isinstance(key, str):
+            return key
+        if isinstance(key, sp.Derivative) and key.expr in self.coordinates:
+            return f"{key.expr.func}_dot"
+        if key in self.coordinates:
+            return str(key.func)
+        return str(key)
 
     def simulate(
         self,

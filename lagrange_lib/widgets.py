@@ -4,7 +4,9 @@ An :class:`Explorer` compiles its system once (the code is generated on the firs
 compile and only re-bound to new parameter values), integrates on each change and
 moves the data of its existing lines; it never re-derives the equations and never
 makes a new figure. Sliders report on release (``continuous_update=False``), and
-``with explorer.hold():`` groups several changes into one refresh.
+``with explorer.hold():`` groups several changes into one refresh. A page adds its own
+curves with :meth:`Explorer.overlay` and updates them (or other widgets) in a callback
+given to :meth:`Explorer.on_refresh`, which runs inside each refresh.
 """
 
 from __future__ import annotations
@@ -13,18 +15,20 @@ import contextlib
 import io
 import math
 import time
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping, Sequence
 
 import ipywidgets as w
 import matplotlib.pyplot as plt
 import numpy as np
-from IPython.display import display
+import sympy as sp
+from IPython.display import Image, display
 
-from .errors import LagrangeError
-from .numerics import simulate
-from .plotting import ConfigurationDrawing, book_style, tex_name
+from .coordinates import tex_name
+from .errors import LagrangeError, StateError
+from .numerics import Trajectory, bind_parameters, simulate
+from .plotting import ConfigurationDrawing, book_style
 
-__all__ = ["Explorer", "explore", "slider_range"]
+__all__ = ["Explorer", "explore", "slider_range", "is_angle"]
 
 
 def slider_range(value: float, *, angle: bool = False) -> tuple[float, float, float]:
@@ -40,42 +44,78 @@ def slider_range(value: float, *, angle: bool = False) -> tuple[float, float, fl
     return lo, hi, (hi - lo) / 200
 
 
-def _spec(name, spec, *, angle=False):
+def is_angle(system, coordinate) -> bool:
+    """Is ``coordinate`` an angle: does every position repeat when it turns by 2π?"""
+    shifted = {coordinate: coordinate + 2 * sp.pi}
+    moved = [r for r in system.positions if r.has(coordinate)]
+    return bool(moved) and all(
+        sp.expand(r.xreplace(shifted) - r) == sp.zeros(*r.shape) for r in moved
+    )
+
+
+def _spec(name: str, spec, *, angle: bool = False) -> tuple[float, float, float, float]:
     """(value, min, max, step) from a number or a tuple (min, max[, value[, step]])."""
-    if isinstance(spec, tuple | list):
-        if len(spec) < 2:
-            raise LagrangeError(f"slider {name}: give (min, max) or (min, max, value).")
-        lo, hi = float(spec[0]), float(spec[1])
-        value = float(spec[2]) if len(spec) > 2 else (lo + hi) / 2
-        step = float(spec[3]) if len(spec) > 3 else (hi - lo) / 200
-        return value, lo, hi, step
-    value = float(spec)
-    lo, hi, step = slider_range(value, angle=angle)
+    try:
+        if isinstance(spec, tuple | list):
+            if len(spec) < 2:
+                raise LagrangeError(f"slider {name}: give (min, max) or (min, max, value).")
+            lo, hi = float(spec[0]), float(spec[1])
+            value = float(spec[2]) if len(spec) > 2 else (lo + hi) / 2
+            step = float(spec[3]) if len(spec) > 3 else (hi - lo) / 200
+        else:
+            value = float(spec)
+            lo, hi, step = slider_range(value, angle=angle)
+    except (TypeError, ValueError):
+        raise LagrangeError(
+            f"slider {name}: {spec!r} is not a number or (min, max, value)."
+        ) from None
+    if not all(math.isfinite(v) for v in (value, lo, hi, step)) or not lo < hi:
+        raise LagrangeError(f"slider {name}: the range ({lo}, {hi}) must be finite with min < max.")
+    if not lo <= value <= hi:
+        raise LagrangeError(f"slider {name}: the value {value} lies outside ({lo}, {hi}).")
     return value, lo, hi, step
 
 
-def _slider(name, value, lo, hi, step):
+def _slider(name, description, value, lo, hi, step):
     """A slider that reports on release (the explorer's debounce)."""
     return w.FloatSlider(
         value=value,
         min=lo,
         max=hi,
         step=step,
-        description=name,
+        description=description,
+        description_allow_html=False,
         continuous_update=False,
         readout_format=".3g",
     )
 
 
-_ANGLES = ("phi", "theta", "psi", "alpha", "varphi", "chi")
-
-
 class Explorer:
     """An interactive view of one system: sliders, a configuration plot and q(t).
 
-    ``parameters``: {name: value or (min, max, value)}; ``initial``: the same for the
-    coordinates and, with the suffix ``_dot``, their velocities (missing ones start at 0
-    and get no slider). ``t_span`` sets the duration; ``samples`` the plotted points.
+    Parameters
+    ----------
+    system : System
+        What to explore.
+    parameters : dict
+        {name or symbol: value or (min, max[, value[, step]])}, one for every parameter.
+    initial : dict
+        The same for the coordinates and velocities, keyed as for
+        :meth:`~lagrange_lib.system.System.initial_state` (``phi``, ``"phi"``, ``phi.diff(t)``,
+        ``"phi_dot"``); velocities left out start at 0 and get no slider.
+    t_span : (float, float)
+        The duration shown.
+    samples : int
+        Points plotted along the motion.
+    labels : sequence of str, optional
+        Legend labels of the coordinates' curves (LaTeX allowed); default their symbols.
+    ylabel : str, optional
+        The label of the time-series axis.
+    y_down : bool
+        Draw the time series with its axis pointing down (depths measured downward).
+    legend : str or dict
+        Where the time series' legend goes: a matplotlib ``loc``, or the keyword arguments of
+        ``Axes.legend``.
     """
 
     def __init__(
@@ -88,60 +128,40 @@ class Explorer:
         samples: int = 400,
         rtol: float = 1e-7,
         atol: float = 1e-7,
+        labels: Sequence[str] | None = None,
+        ylabel: str | None = None,
+        y_down: bool = False,
+        legend: str | Mapping = "upper right",
         figsize=(8.5, 3.6),
         dpi: int = 72,
     ):
         self.system = system
-        self.t_span = tuple(float(v) for v in t_span)
+        start, end = (float(v) for v in t_span)
+        self.t_span = (start, end)
         self.samples = int(samples)
         self.rtol, self.atol = rtol, atol
         self.refreshes = 0
         self.last_refresh_seconds = float("nan")
         self._held = 0
         self._pending = False
-        names = [str(c.func) for c in system.coordinates]
-        self.state_names = names + [f"{n}_dot" for n in names]
-        self.parameter_sliders = {}
-        for p in system.parameters:
-            key = str(p)
-            if key not in {str(k) for k in parameters}:
-                raise LagrangeError(f"explore: give a value for the parameter {key}.")
-        for key, spec in parameters.items():
-            name = str(key)
-            self.parameter_sliders[name] = _slider(name, *_spec(name, spec))
-        initial = {
-            str(k.func) if hasattr(k, "func") and k in system.coordinates else str(k): v
-            for k, v in initial.items()
-        }
-        unknown = sorted(set(initial) - set(self.state_names))
-        if unknown:
-            raise LagrangeError(
-                f"explore: unknown initial value(s) {', '.join(unknown)}; the state is "
-                f"{', '.join(self.state_names)}."
-            )
-        self.initial_sliders = {}
-        for name in self.state_names:
-            if name not in initial:
-                if not name.endswith("_dot"):
-                    raise LagrangeError(f"explore: give an initial value for {name}.")
-                continue
-            is_angle = name.rstrip("0123456789").startswith(_ANGLES) and not name.endswith("_dot")
-            self.initial_sliders[name] = _slider(name, *_spec(name, initial[name], angle=is_angle))
-        self._fixed_initial = {n: 0.0 for n in self.state_names if n not in self.initial_sliders}
+        self._callbacks: list[Callable] = []
+        self.trajectory: Trajectory | None = None
+        self.state_names = system.state_names
+        self.parameter_sliders = self._parameter_sliders(parameters)
+        self.initial_sliders, self._fixed_initial = self._initial_sliders(initial)
         for slider in self.sliders.values():
             slider.observe(self._on_change, names="value")
         self.status = w.HTML()
         # The figure is shown as a PNG in an Image widget: one draw per refresh, no flicker.
         self.image = w.Image(format="png")
         self.dpi = dpi
-        self._compiled_for = None
+        self._compiled_for: tuple | None = None
         self._model = None
         with book_style():
-            self.figure, (self.ax_config, self.ax_series) = plt.subplots(1, 2, figsize=figsize)
-        plt.close(self.figure)
-        self._drawing = None
-        self.series_lines = []
-        self._build_plot()
+            self._figure, (self._ax_config, self._ax_series) = plt.subplots(1, 2, figsize=figsize)
+        plt.close(self._figure)
+        self._drawing: ConfigurationDrawing | None = None
+        self._build_plot(labels, ylabel, y_down, legend)
         self.widget = w.VBox(
             [
                 w.HBox(
@@ -156,18 +176,52 @@ class Explorer:
         )
         self.refresh()
 
+    # --- validation, through the library's own checks -------------------------------------
+
+    def _parameter_sliders(self, parameters: Mapping) -> dict:
+        if not isinstance(parameters, Mapping):
+            raise LagrangeError(f"explore: parameters must be a dict, got {parameters!r}.")
+        specs = {str(k): v for k, v in parameters.items()}
+        # Names, completeness and unknown keys are checked as for compile().
+        bind_parameters(self.system.parameters, {k: _spec(k, v)[0] for k, v in specs.items()})
+        return {
+            name: _slider(name, f"${tex_name(name)}$", *_spec(name, spec))
+            for name, spec in specs.items()
+        }
+
+    def _initial_sliders(self, initial: Mapping) -> tuple[dict, dict]:
+        if not isinstance(initial, Mapping):
+            raise StateError(f"explore: initial must be a dict, got {initial!r}.")
+        specs = {self.system.state_name(k): v for k, v in initial.items()}
+        angles = {str(c.func): is_angle(self.system, c) for c in self.system.coordinates}
+        values = {k: _spec(k, v, angle=angles.get(k, False)) for k, v in specs.items()}
+        # Unknown names and missing coordinates are refused as System.initial_state does.
+        self.system.initial_state({k: v[0] for k, v in values.items()})
+        sliders = {}
+        for name in self.state_names:
+            if name in values:
+                base = name.removesuffix("_dot")
+                label = tex_name(base)
+                description = f"$\\dot{{{label}}}$" if name.endswith("_dot") else f"${label}$"
+                sliders[name] = _slider(name, description, *values[name])
+        fixed = {n: 0.0 for n in self.state_names if n not in sliders}
+        return sliders, fixed
+
     # --- state ---------------------------------------------------------------------------
 
     @property
     def sliders(self) -> dict:
+        """Every slider by name: the parameters', then the initial state's."""
         return {**self.parameter_sliders, **self.initial_sliders}
 
     @property
     def parameters(self) -> dict:
+        """The current parameter values, by name."""
         return {k: s.value for k, s in self.parameter_sliders.items()}
 
     @property
     def initial(self) -> np.ndarray:
+        """The current initial state [q…, q̇…]."""
         values = {**self._fixed_initial, **{k: s.value for k, s in self.initial_sliders.items()}}
         return np.array([values[n] for n in self.state_names], dtype=float)
 
@@ -182,15 +236,51 @@ class Explorer:
 
     # --- drawing -------------------------------------------------------------------------
 
-    def _build_plot(self):
-        ax = self.ax_series
-        names = [f"${tex_name(n)}$" for n in self.state_names[: self.system.dof]]
-        for label in names:
-            (line,) = ax.plot([], [], label=label)
-            self.series_lines.append(line)
+    def _build_plot(self, labels, ylabel, y_down, legend):
+        ax = self._ax_series
+        n = self.system.dof
+        names = [f"${tex_name(c)}$" for c in self.state_names[:n]]
+        if labels is not None:
+            labels = list(labels)
+            if len(labels) != n:
+                raise LagrangeError(
+                    f"explore: give one label per coordinate ({n}), got {len(labels)}."
+                )
+            names = labels
+        self._series_lines = [ax.plot([], [], label=label)[0] for label in names]
         ax.set_xlabel("$t$")
-        ax.legend(loc="upper right")
-        self.ax_config.set_title("configuration at the end (trace: path)")
+        if ylabel is not None:
+            ax.set_ylabel(ylabel)
+        if y_down:
+            ax.invert_yaxis()
+        self._legend = dict(legend) if isinstance(legend, Mapping) else {"loc": legend}
+        ax.legend(**self._legend)
+        self._ax_config.set_title("configuration at the end (trace: path)")
+
+    def overlay(self, label: str | None = None, **style):
+        """A line of the page's own in the time-series panel; set its data in ``on_refresh``."""
+        (line,) = self._ax_series.plot([], [], label=label, **style)
+        self._ax_series.legend(**self._legend)
+        return line
+
+    def series_title(self, text: str) -> None:
+        """The title over the time series (a page may set it in ``on_refresh``)."""
+        self._ax_series.set_title(text)
+
+    def on_refresh(self, callback: Callable[[Trajectory], None]):
+        """Call ``callback(trajectory)`` in every refresh, after integrating and before drawing."""
+        self._callbacks.append(callback)
+        if self.trajectory is not None:
+            self.refresh()
+        return callback
+
+    def plotted(self) -> list[np.ndarray]:
+        """The y data of each coordinate's curve as drawn now (for checks)."""
+        return [np.asarray(line.get_ydata()) for line in self._series_lines]
+
+    def snapshot(self) -> Image:
+        """The explorer's current figure as a PNG (the recorded view on a static page)."""
+        return Image(data=self.image.value, format="png")
 
     def _on_change(self, change):
         if self._held:
@@ -222,20 +312,22 @@ class Explorer:
             self.status.value = f"<span style='color:#b00'>{exc}</span>"
             return None
         self.trajectory = run
-        for line, q in zip(self.series_lines, run.q, strict=True):
+        for line, q in zip(self._series_lines, run.q, strict=True):
             line.set_data(run.t, q)
-        ax = self.ax_series
+        for callback in self._callbacks:
+            callback(run)
+        ax = self._ax_series
         ax.relim()
         ax.autoscale_view()
         if self._drawing is None:
             self._drawing = ConfigurationDrawing(
-                self.system, self.parameters, run.q, run.t, self.ax_config, trace=True
+                self.system, self.parameters, run.q, run.t, self._ax_config, trace=True
             )
         else:
             self._drawing.set_states(self.parameters, run.q, run.t)
         self._drawing.update(len(run.t) - 1)
         buffer = io.BytesIO()
-        self.figure.savefig(buffer, format="png", dpi=self.dpi)
+        self._figure.savefig(buffer, format="png", dpi=self.dpi)
         self.image.value = buffer.getvalue()
         self.refreshes += 1
         self.last_refresh_seconds = time.perf_counter() - start
@@ -257,7 +349,7 @@ def explore(
     >>> from lagrange_lib.catalogue import simple_pendulum
     >>> ex = explore(simple_pendulum(), {"m": 1, "l": 1, "g": 9.81}, {"phi": 1.0})
     >>> ex.sliders["phi"].value = 2.0      # the plot's data follow at once
-    >>> float(ex.series_lines[0].get_ydata()[0])
+    >>> float(ex.plotted()[0][0])
     2.0
     """
     return Explorer(system, parameters, initial, t_span, **options)

@@ -31,6 +31,7 @@ from lagrange_lib import (
     Particle,
     PositionError,
     SingularMassMatrixError,
+    StateError,
     System,
     check_coordinates,
     classify_constraint,
@@ -539,7 +540,7 @@ def test_system_refuses_plain_symbols_as_coordinates(names, dim):
 def _small_system_uses(system) -> None:
     """Exercise what a built System computes, so that malformed parts show up."""
     system.lagrangian  # noqa: B018
-    system.equations_of_motion()
+    system.equations_of_motion  # noqa: B018
     system.parameters  # noqa: B018
 
 
@@ -791,7 +792,7 @@ def test_degrees_of_freedom_refuses_string_constraints(text, extra, where):
 @given(bad=bad_variables, where=st.integers(0, 2))
 def test_degrees_of_freedom_refuses_non_symbol_coordinates(bad, where):
     _count()
-    variables = [X, Y][:where] + [bad] + [X, Y][where:]
+    variables = [*[X, Y][:where], bad, *[X, Y][where:]]
     refused(degrees_of_freedom, [X**2 + Y**2 - 1], variables, names=[repr(bad)])
     refused(classify_constraint, X**2 + Y**2 - 1, variables, names=[repr(bad)])
 
@@ -1038,7 +1039,7 @@ def test_positions_at_names_a_parameter_that_is_not_a_finite_number(name, value)
 )
 def test_positions_at_refuses_a_configuration_of_the_wrong_length(q):
     _count()
-    refused(PENDULUM.positions_at, GOOD, q, names=["phi(t)"], error=ParameterError)
+    refused(PENDULUM.positions_at, GOOD, q, names=["phi(t)"], error=StateError)
 
 
 @FAST
@@ -1054,7 +1055,7 @@ def test_positions_at_refuses_a_configuration_of_the_wrong_length(q):
 @example(q=[[0.1], [0.1, 0.2]])
 def test_positions_at_refuses_a_configuration_that_is_not_numbers(q):
     _count()
-    refused(PENDULUM.positions_at, GOOD, q, error=ParameterError)
+    refused(PENDULUM.positions_at, GOOD, q, error=StateError)
 
 
 @FAST

@@ -99,11 +99,11 @@ def test_bad_parameters_are_named():
         s.compile({"m": 1, "l": float("nan"), "g": 9.81})
     with pytest.raises(ParameterError, match="parameter m = inf is not finite"):
         s.compile({"m": float("inf"), "l": 1, "g": 9.81})
-    with pytest.raises(ParameterError, match="unknown parameter.*k"):
+    with pytest.raises(ParameterError, match=r"unknown parameter.*k"):
         s.compile({**PENDULUM, "k": 1})
     with pytest.raises(ParameterError, match="'heavy' is not a number"):
         s.compile({**PENDULUM, "m": "heavy"})
-    with pytest.raises(ParameterError, match="undefined function.*U"):
+    with pytest.raises(ParameterError, match=r"undefined function.*U"):
         cat.central_force().compile({"m": 1})
 
 
@@ -204,7 +204,7 @@ def test_initial_state_forms():
     assert np.allclose(s.initial_state({"phi1": 0.1, "phi2": 0.2}), [0.1, 0.2, 0, 0])
     with pytest.raises(StateError, match="phi2"):
         s.initial_state({"phi1": 0.1})
-    with pytest.raises(StateError, match="unknown initial value.*psi"):
+    with pytest.raises(StateError, match=r"unknown initial value.*psi"):
         s.initial_state({"phi1": 0.1, "phi2": 0.2, "psi": 1})
     with pytest.raises(StateError, match="holds 4 numbers"):
         s.initial_state([0.1, 0.2])

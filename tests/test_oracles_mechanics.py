@@ -25,7 +25,7 @@ RNG = np.random.default_rng(7)
 
 
 def compare(system, oracle, values, states=4, spread=np.pi):
-    M, F = system.equations_of_motion()
+    M, F = system.equations_of_motion
     M_o, F_o, q_o = oracle
     ours = by_name(values, system.parameters)
     theirs = by_name(values, (M_o.free_symbols | F_o.free_symbols) - {q_o[0].args[0]})

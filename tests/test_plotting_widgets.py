@@ -8,8 +8,9 @@ import matplotlib as mpl
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
+import sympy as sp
 
-from lagrange_lib import LagrangeError
+from lagrange_lib import LagrangeError, ParameterError, StateError, t
 from lagrange_lib import catalogue as cat
 from lagrange_lib.plotting import (
     AnimationTooLarge,
@@ -60,7 +61,7 @@ def test_configuration_drawing_puts_the_masses_where_the_relations_do():
 def test_every_sketch_draws(make, params, q):
     s = make()
     ax = draw_configuration(s, params, q)
-    kinds = {item[0] for item in s.sketch}
+    kinds = {item.kind for item in s.sketch}
     if "pulley" in kinds or "circle" in kinds:
         assert ax.patches
     if "spring" in kinds:
@@ -105,22 +106,41 @@ def test_explorer_moves_the_plot_data_when_a_slider_moves(generate_calls):
     calls = generate_calls
     ex = explore(s, DOUBLE, {"phi1": 1.0, "phi2": 0.5}, t_span=(0, 5))
     assert set(ex.sliders) == {*DOUBLE, "phi1", "phi2"}
-    figure, line = ex.figure, ex.series_lines[0]
-    before = line.get_ydata().copy()
+    before, image = ex.plotted()[0].copy(), ex.image.value
     ex.sliders["phi1"].value = 1.4
-    after = line.get_ydata()
+    after = ex.plotted()[0]
     assert after[0] == pytest.approx(1.4) and not np.allclose(before, after)
-    assert ex.refreshes == 2 and ex.figure is figure and ex.series_lines[0] is line
+    assert np.array_equal(after, ex.trajectory.q[0])  # the curve is the new motion
+    assert ex.image.value != image  # and the figure was rendered again
+    assert ex.refreshes == 2
     ex.sliders["l2"].value = 0.5  # a parameter: re-bound, not re-derived
     assert ex.trajectory.model.parameter_values["l2"] == 0.5
     assert len(calls) == 1, "a slider move must not generate code again"
-    masses = ex.ax_config.collections[0].get_offsets()
-    final = ex.trajectory.positions[-1]
-    assert np.allclose(masses, final[:, :2])
+
+
+def test_explorer_overlays_and_refresh_callbacks_run_once_per_change():
+    s = cat.simple_pendulum()
+    ex = explore(s, {"m": 1, "l": 1, "g": 9.81}, {"phi": 0.5}, labels=[r"$\varphi$"], ylabel="rad")
+    small = ex.overlay("small angle", ls="--")
+    seen = []
+
+    def follow(run):
+        seen.append(run)
+        small.set_data(run.t, 0.5 * np.cos(np.sqrt(9.81) * run.t))
+
+    ex.on_refresh(follow)
+    assert len(seen) == 1 and ex.refreshes == 2  # registering refreshes once
+    ex.sliders["phi"].value = 0.3
+    assert len(seen) == 2 and ex.refreshes == 3  # one integration per change, callback inside
+    assert seen[-1] is ex.trajectory and np.allclose(small.get_xdata(), ex.trajectory.t)
+    # An angle gets the range of an angle; a length does not.
+    assert (ex.sliders["phi"].min, ex.sliders["phi"].max) == pytest.approx((-np.pi, np.pi))
+    assert (ex.sliders["l"].min, ex.sliders["l"].max) == pytest.approx((0.25, 4.0))
 
 
 def test_explorer_groups_changes_and_checks_its_input():
     s = cat.simple_pendulum()
+    (phi,) = s.coordinates
     ex = explore(s, {"m": 1, "l": 1, "g": 9.81}, {"phi": 0.5})
     with ex.hold():
         ex.sliders["phi"].value = 1.0
@@ -128,7 +148,29 @@ def test_explorer_groups_changes_and_checks_its_input():
         ex.sliders["g"].value = 5.0
     assert ex.refreshes == 2  # the first draw and one for the whole block
     assert ex.sliders["phi"].continuous_update is False
-    with pytest.raises(LagrangeError, match="parameter g"):
+    # The same keys as System.initial_state: coordinates, velocities, names.
+    ex = explore(s, {"m": 1, "l": 1, "g": 9.81}, {phi: 0.3, phi.diff(t): 0.1})
+    assert set(ex.initial_sliders) == {"phi", "phi_dot"}
+    assert ex.initial.tolist() == pytest.approx([0.3, 0.1])
+    with pytest.raises(ParameterError, match="parameter g"):
         explore(s, {"m": 1, "l": 1}, {"phi": 0.5})
-    with pytest.raises(LagrangeError, match="unknown initial value"):
+    with pytest.raises(ParameterError, match=r"unknown parameter.*zz"):
+        explore(s, {"m": 1, "l": 1, "g": 9.81, "zz": 2}, {"phi": 0.5})
+    with pytest.raises(StateError, match="unknown initial value"):
         explore(s, {"m": 1, "l": 1, "g": 9.81}, {"phi": 0.5, "psi": 1})
+    with pytest.raises(StateError, match="no initial value"):
+        explore(s, {"m": 1, "l": 1, "g": 9.81}, {"phi_dot": 0.5})
+    with pytest.raises(LagrangeError, match="outside"):
+        explore(s, {"m": 1, "l": 1, "g": (1, 2, 9.81)}, {"phi": 0.5})
+    with pytest.raises(LagrangeError, match="one label per coordinate"):
+        explore(s, {"m": 1, "l": 1, "g": 9.81}, {"phi": 0.5}, labels=["a", "b"])
+
+
+def test_angles_are_told_by_periodicity_not_by_name():
+    from lagrange_lib.widgets import is_angle
+
+    s = cat.two_body(potential=sp.Symbol("k", positive=True) * cat.two_body().coordinates[2] ** 2)
+    X, Y, r, phi = s.coordinates
+    assert [is_angle(s, c) for c in s.coordinates] == [False, False, False, True]
+    cone = cat.particle_on_cone()
+    assert [is_angle(cone, c) for c in cone.coordinates] == [False, True]  # rho is not

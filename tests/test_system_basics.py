@@ -9,9 +9,11 @@ import sympy as sp
 from lagrange_lib import (
     CoordinateError,
     LagrangeTypeError,
+    MassError,
     ParameterError,
     Particle,
     PositionError,
+    StateError,
     System,
     coordinates,
 )
@@ -46,7 +48,7 @@ def test_bad_systems_are_refused_with_a_reason():
         Particle(m, sp.Matrix([q]))
     with pytest.raises(LagrangeTypeError, match="string"):
         Particle("m", sp.Matrix([q, 0]))
-    with pytest.raises(PositionError, match="positive"):
+    with pytest.raises(MassError, match="positive"):
         Particle(-1, sp.Matrix([q, 0]))
     with pytest.raises(PositionError, match="same number of components"):
         System([Particle(m, sp.Matrix([q, 0])), Particle(m, sp.Matrix([q, 0, 0]))], [q])
@@ -64,5 +66,5 @@ def test_bad_parameters_are_named():
         s.positions_at({"m": 1, "l": 1, "g": 1, "k": 2}, [0.1])
     with pytest.raises(ParameterError, match="not finite"):
         s.positions_at({"m": 1, "l": float("nan"), "g": 1}, [0.1])
-    with pytest.raises(ParameterError, match="1 coordinate value"):
+    with pytest.raises(StateError, match="1 coordinate value"):
         s.positions_at({"m": 1, "l": 1, "g": 1}, [0.1, 0.2])
