@@ -1,4 +1,4 @@
-"""ruff is configured in pyproject.toml, and the code and the notebooks are clean."""
+"""ruff, configured in pyproject.toml: the code and notebooks lint clean, the code is formatted."""
 
 from __future__ import annotations
 
@@ -7,8 +7,19 @@ import subprocess
 from conftest import BIN, ROOT
 
 
-def test_ruff_is_clean():
-    result = subprocess.run(
-        [str(BIN / "ruff"), "check", "--no-cache", "."], cwd=ROOT, capture_output=True, text=True
+def ruff(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [str(BIN / "ruff"), *args, "--no-cache", "."], cwd=ROOT, capture_output=True, text=True
     )
+
+
+def test_ruff_is_clean():
+    result = ruff("check")
     assert result.returncode == 0, result.stdout[-4000:]
+
+
+def test_the_python_files_are_formatted():
+    result = ruff("format", "--check")
+    assert result.returncode == 0, (
+        "run `make format` (ruff format):\n" + result.stdout[-3000:] + result.stderr[-1000:]
+    )

@@ -1,65 +1,71 @@
-"""Small fixes to the rendered site, as a local Sphinx extension (see each part below).
+"""Two fixes to the rendered site, as a local Sphinx extension; each says when it can go.
 
-Sphinx 7.4 keeps an inline script registered by an extension twice (once with the file name
-None, once with ""), so every page declared sphinx-thebe's ``const THEBE_JS_URL`` twice and the
-browser reported a SyntaxError on each page. Each page keeps one copy of each script.
+1. **One copy of each script.** Sphinx 7.4 registers an inline script added by an extension
+   twice (once with the file name ``None``, once with ``""``), so every page declared
+   sphinx-thebe's ``const THEBE_JS_URL`` twice and the browser reported a SyntaxError.
+   Upstream: sphinx-doc/sphinx#13402 (merged March 2025, after the 7.4.7 that Jupyter Book 1
+   pins). Remove :func:`remove_duplicate_scripts` once the book builds with a Sphinx that has
+   that fix (the browser test of the site fails on the SyntaxError if it comes back).
+2. **The student edition's gated solutions.** With ``hide_solutions`` on, sphinx-exercise
+   1.2.1 returns nothing for a gated ``solution-start``, leaves its ``solution-end`` for the
+   HTML writer to fail on, and would leave the cells between on the page. Upstream:
+   executablebooks/sphinx-exercise#89 (open). Here the start leaves a marker and a transform
+   removes everything from it to the matching end. Remove this part once a sphinx-exercise
+   release hides gated solutions itself (the student-edition test checks the result).
 """
 
 from __future__ import annotations
 
+from docutils import nodes
+from sphinx.errors import ExtensionError
+from sphinx.transforms import SphinxTransform
 
-def _key(script):
+
+def _script_key(script) -> tuple:
     filename = getattr(script, "filename", script) or ""
     attributes = getattr(script, "attributes", {}) or {}
     return str(filename), tuple(sorted((k, str(v)) for k, v in attributes.items()))
 
 
-def remove_duplicate_scripts(app, pagename, templatename, context, doctree):
+def remove_duplicate_scripts(app, pagename, templatename, context, doctree) -> None:
+    """Keep the first of several identical script registrations on a page (fix 1)."""
     scripts = context.get("script_files")
     if not scripts:
         return
     seen, unique = set(), []
     for script in scripts:
-        key = _key(script)
+        key = _script_key(script)
         if key not in seen:
             seen.add(key)
             unique.append(script)
     context["script_files"] = unique
 
 
-
-
-# --- the student edition ----------------------------------------------------------------
-#
-# sphinx-exercise's gated solutions (solution-start … solution-end, which let a solution
-# hold code cells) break when hide_solutions is on: the start directive returns nothing,
-# the end marker is left alone and the HTML writer fails on it, and the cells between
-# would stay on the page. Here the start leaves a marker, and a transform removes
-# everything from it to the matching end.
-
-from docutils import nodes  # noqa: E402
-from sphinx.transforms import SphinxTransform  # noqa: E402
-
-
-class hidden_solution_start(nodes.Element):  # noqa: N801 - docutils node naming
-    pass
+class hidden_solution_start(nodes.Element):  # docutils names its nodes in lower case
+    """The place of a gated solution that the student edition removes (fix 2)."""
 
 
 def _hidden_solution_directive():
     from sphinx_exercise.directive import SolutionStartDirective
 
     class HiddenSolutionStart(SolutionStartDirective):
+        """A solution-start that leaves a marker when solutions are hidden."""
+
         def run(self):
-            out = super().run()  # registers the start, which the gated-directive check needs
+            """Register the start (the gated-directive check needs it); mark it if hidden."""
+            out = super().run()
             return [hidden_solution_start()] if self.env.app.config.hide_solutions else out
 
     return HiddenSolutionStart
 
 
 class RemoveHiddenSolutions(SphinxTransform):
+    """Remove everything from a hidden solution's start marker to its solution-end (fix 2)."""
+
     default_priority = 9
 
-    def apply(self):
+    def apply(self, **kwargs) -> None:
+        """Remove each hidden gated solution, start to end."""
         from sphinx_exercise.nodes import solution_end_node
 
         for start in list(self.document.findall(hidden_solution_start)):
@@ -69,12 +75,16 @@ class RemoveHiddenSolutions(SphinxTransform):
                 (k for k, n in enumerate(siblings) if isinstance(n, solution_end_node)), None
             )
             if end is None:
-                raise ValueError("a solution-start has no matching solution-end")
+                raise ExtensionError(
+                    f"{self.env.docname}: a solution-start has no matching solution-end "
+                    "at the same level; close each gated solution with ```{solution-end}```."
+                )
             for node in siblings[: end + 1]:
                 parent.remove(node)
 
 
 def setup(app):
+    """Register both fixes."""
     app.connect("html-page-context", remove_duplicate_scripts, priority=900)
     app.setup_extension("sphinx_exercise")
     app.add_node(hidden_solution_start)
