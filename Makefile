@@ -11,16 +11,21 @@ STAMP := $(VENV)/.installed
 HOST ?= 127.0.0.1
 PORT ?= 8000
 JB_FLAGS := --builder html --all -W -n --keep-going
+# Notebooks execute in parallel, one per processor, before the site is rendered.
+JOBS ?= $(shell nproc 2>/dev/null || echo 2)
+EXECUTE := $(BIN)/python book/_ext/execute.py
 
-.PHONY: help venv book student test lint serve clean lock browser
+.PHONY: help venv book student check test lint format serve clean lock browser
 
 help:
 	@echo "make book     build the course website into _build/html (executes every notebook)"
 	@echo "make student  build the student edition (no solutions) into _build/student/_build/html"
-	@echo "make test     run the library tests, nbval over every notebook and the site tests"
+	@echo "make check    the library tests and doctests only (no site, notebooks or browser)"
+	@echo "make test     the whole suite: library, nbval over every notebook, the site in a browser"
 	@echo "              (installs Debian's chromium for the browser tests if it is missing)"
 	@echo "make serve    preview _build/html on http://$(HOST):$(PORT)/"
-	@echo "make lint     ruff over the library, tests, benchmarks and notebooks"
+	@echo "make lint     ruff and mypy over the library, tests, benchmarks, book/_ext and notebooks"
+	@echo "make format   ruff format the Python files"
 	@echo "make lock     re-resolve requirements.lock after editing pyproject.toml"
 	@echo "make clean    remove _build (keeps .venv)"
 
@@ -33,8 +38,17 @@ $(STAMP): requirements.lock pyproject.toml
 	$(BIN)/uv pip install --quiet --python $(BIN)/python --no-deps --editable .
 	@touch $@
 
+# Execute what the execution cache lacks (in parallel), then render strictly. The finished site
+# carries the hash of its sources; when they have not changed since, there is nothing to do.
 book: $(STAMP)
-	$(BIN)/jupyter-book build . $(JB_FLAGS)
+	@if [ "$$($(EXECUTE) --source-hash --flags '$(JB_FLAGS)')" = "$$(cat _build/html/.source-hash 2>/dev/null)" ]; then \
+	  echo "_build/html is up to date with its sources"; \
+	else \
+	  rm -f _build/html/.source-hash; \
+	  $(EXECUTE) --jobs $(JOBS) && \
+	  $(BIN)/jupyter-book build . $(JB_FLAGS) && \
+	  $(EXECUTE) --stamp _build/html --flags '$(JB_FLAGS)'; \
+	fi
 	@echo "Open _build/html/index.html"
 
 # The student edition: the same pages with every solution removed (sphinx-exercise's
@@ -70,12 +84,24 @@ browser:
 	    echo "The browser tests need Debian's chromium: sudo apt-get install chromium"; exit 1; \
 	  fi; }
 
-test: $(STAMP) browser
-	$(BIN)/python -m pytest
+# The edit-test loop: the library's tests and doctests, without the site, notebooks and browsers.
+check: $(STAMP)
+	$(BIN)/python -m pytest lagrange_lib tests -m "not slow" -n $(JOBS)
+
+# The whole suite. The site is built (or found up to date) first and shared by the tests that
+# need it; the tests then run on every processor, each file's tests in one worker.
+test: $(STAMP) browser book
+	$(BIN)/python -m pytest -n $(JOBS) --dist loadfile \
+	  --cov=lagrange_lib --cov-report=term:skip-covered --cov-fail-under=90
 
 lint: $(STAMP)
 	$(BIN)/ruff check .
-	$(BIN)/ruff format --check lagrange_lib tests benchmarks
+	$(BIN)/ruff format --check .
+	$(BIN)/mypy
+
+format: $(STAMP)
+	$(BIN)/ruff format .
+	$(BIN)/ruff check --fix --select I .
 
 serve:
 	@test -f _build/html/index.html || { echo "No site yet: run 'make book' first."; exit 1; }

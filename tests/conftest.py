@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import contextlib
+import fcntl
 import os
 import subprocess
 import sys
@@ -29,16 +31,40 @@ def jupyter_book(project: Path, *extra: str, timeout: float = 1500) -> subproces
     )
 
 
+@contextlib.contextmanager
+def _exclusive(lock: Path):
+    """Hold an exclusive lock on a file: test workers running at once build the site once."""
+    lock.parent.mkdir(parents=True, exist_ok=True)
+    with open(lock, "w") as handle:
+        fcntl.flock(handle, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(handle, fcntl.LOCK_UN)
+
+
 @pytest.fixture(scope="session")
 def built_site() -> Path:
-    """The project's site built strictly into _build/html (as `make book` does)."""
-    result = jupyter_book(ROOT)
+    """The project's site, built strictly into _build/html by `make book`.
+
+    `make book` executes what the execution cache lacks and renders with the strict flags; it
+    stamps the finished site with the hash of its sources, and does nothing when the stamp
+    matches. So under `make test`, which builds first, every test shares that one build.
+    """
+    with _exclusive(ROOT / "_build" / ".site.lock"):
+        result = subprocess.run(
+            ["make", "--no-print-directory", "book"],
+            cwd=ROOT,
+            capture_output=True,
+            text=True,
+            timeout=1800,
+        )
     if result.returncode != 0:
         pytest.fail(
             "strict site build failed:\n" + result.stdout[-6000:] + "\n" + result.stderr[-4000:]
         )
     html = ROOT / "_build" / "html"
-    assert (html / "index.html").is_file()
+    assert (html / "index.html").is_file() and (html / ".source-hash").is_file()
     return html
 
 

@@ -1,4 +1,9 @@
-"""The gate is real: a notebook that raises fails the strict build and fails nbval."""
+"""The gate is real: a notebook that raises fails the strict build and fails nbval.
+
+The book's own configuration builds a small copy of the book: a root page and one notebook
+that imports the library. With a cell that raises, the strict build and nbval both fail on
+it; the same copy without that cell passes both, so the failure is the notebook's alone.
+"""
 
 from __future__ import annotations
 
@@ -16,54 +21,37 @@ pytestmark = pytest.mark.slow
 BROKEN = "broken_gate_check"
 
 
-@pytest.fixture(scope="module")
-def broken_copy(tmp_path_factory, built_site):
-    """A copy of the book with one extra notebook, listed in the toc, whose cell raises.
-
-    The execution cache of the real build is copied too, so only the new notebook runs.
-    """
-    project = tmp_path_factory.mktemp("gate")
-    for name in ("_config.yml", "_toc.yml", "book"):
-        src = ROOT / name
-        if src.is_dir():
-            shutil.copytree(
-                src, project / name, ignore=shutil.ignore_patterns(".ipynb_checkpoints")
-            )
-        else:
-            shutil.copy2(src, project / name)
-    cache = ROOT / "_build" / ".jupyter_cache"
-    if cache.is_dir():
-        shutil.copytree(cache, project / "_build" / ".jupyter_cache")
-
+def small_book(root, raises: bool):
+    """A copy of the book's configuration with a root page and one notebook."""
+    for name in ("_config.yml",):
+        shutil.copy2(ROOT / name, root / name)
+    book = root / "book"
+    for folder in ("_ext", "_static"):
+        shutil.copytree(ROOT / "book" / folder, book / folder)
+    shutil.copy2(ROOT / "book" / "references.bib", book / "references.bib")
+    (book / "intro.md").write_text("# A small book\n\nIts one chapter computes.\n")
     nb = nbformat.v4.new_notebook()
     nb.metadata["kernelspec"] = {
         "name": "python3",
         "display_name": "Python 3",
         "language": "python",
     }
+    code = "import lagrange_lib\nassert lagrange_lib.t.is_real"
+    if raises:
+        code += "\nraise RuntimeError('the gate must catch this')"
     nb.cells = [
-        nbformat.v4.new_markdown_cell("# A page that fails\n\nIts one computation raises."),
-        nbformat.v4.new_code_cell(
-            "import lagrange_lib\nraise RuntimeError('the gate must catch this')"
-        ),
+        nbformat.v4.new_markdown_cell("# A page that computes\n\nIts one cell runs the library."),
+        nbformat.v4.new_code_cell(code),
     ]
-    nbformat.write(nb, project / "book" / f"{BROKEN}.ipynb")
-    toc = yaml.safe_load((project / "_toc.yml").read_text())
-    toc["parts"][0]["chapters"].append({"file": f"book/{BROKEN}"})
-    (project / "_toc.yml").write_text(yaml.safe_dump(toc, sort_keys=False))
-    return project
+    nbformat.write(nb, book / f"{BROKEN}.ipynb")
+    toc = {"format": "jb-book", "root": "book/intro", "chapters": [{"file": f"book/{BROKEN}"}]}
+    (root / "_toc.yml").write_text(yaml.safe_dump(toc, sort_keys=False))
+    return root
 
 
-def test_strict_build_fails_on_a_raising_notebook(broken_copy):
-    result = jupyter_book(broken_copy)
-    out = result.stdout + result.stderr
-    assert result.returncode != 0, "the strict build passed although a notebook raised"
-    assert BROKEN in out and "Executing notebook failed" in out
-
-
-def test_nbval_fails_on_a_raising_notebook(broken_copy):
-    (broken_copy / "pytest.ini").write_text("[pytest]\n")
-    result = subprocess.run(
+def nbval(project) -> subprocess.CompletedProcess:
+    (project / "pytest.ini").write_text("[pytest]\n")
+    return subprocess.run(
         [
             str(BIN / "python"),
             "-m",
@@ -75,11 +63,36 @@ def test_nbval_fails_on_a_raising_notebook(broken_copy):
             "--nbval-current-env",
             f"book/{BROKEN}.ipynb",
         ],
-        cwd=broken_copy,
+        cwd=project,
         capture_output=True,
         text=True,
         timeout=600,
     )
+
+
+@pytest.fixture(scope="module")
+def broken(tmp_path_factory):
+    return small_book(tmp_path_factory.mktemp("gate"), raises=True)
+
+
+@pytest.fixture(scope="module")
+def passing(tmp_path_factory):
+    return small_book(tmp_path_factory.mktemp("control"), raises=False)
+
+
+def test_strict_build_fails_on_a_raising_notebook(broken, passing):
+    result = jupyter_book(broken)
+    out = result.stdout + result.stderr
+    assert result.returncode != 0, "the strict build passed although a notebook raised"
+    assert BROKEN in out and "Executing notebook failed" in out
+    control = jupyter_book(passing)
+    assert control.returncode == 0, control.stdout[-3000:] + control.stderr[-2000:]
+
+
+def test_nbval_fails_on_a_raising_notebook(broken, passing):
+    result = nbval(broken)
     assert result.returncode == 1, result.stdout[-3000:]
     assert "the gate must catch this" in result.stdout
     assert "1 failed" in result.stdout
+    control = nbval(passing)
+    assert control.returncode == 0 and "1 passed" in control.stdout, control.stdout[-3000:]
