@@ -92,6 +92,9 @@ sphinx:
     napoleon_use_param: false
     napoleon_use_rtype: false
     napoleon_use_ivar: true
+    # The attribute types of numpydoc sections name shapes, not classes ("ndarray, shape (m,)").
+    nitpick_ignore_regex:
+      - [py:class, "ndarray|array_like|shape.*|[mnNkP]|dim|\\d+\\)?|\\(.*"]
     autodoc_member_order: bysource
     suppress_warnings: []
     nitpicky: true

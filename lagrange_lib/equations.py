@@ -71,7 +71,7 @@ def _forces_per_coordinate(forces, plain: PlainCoordinates) -> list:
 
 
 def lagrange_equations(L, coords, forces=None) -> list:
-    """Residuals of Lagrange's equations, one per coordinate  (§2-3, §2-5).
+    """Residuals of Lagrange's equations, one per coordinate  (§2-3, §2-5)::
 
         E_α = d/dt (∂L/∂q̇_α) − ∂L/∂q_α − Φ_α   (each = 0 on a motion)
 
@@ -186,7 +186,7 @@ def metric_tensor(position, coords) -> sp.Matrix:
 def kinetic_energy_parts(
     masses: Sequence, positions: Sequence[sp.Matrix], coords
 ) -> tuple[sp.Matrix, sp.Matrix, sp.Expr]:
-    """(M, b, T₀) with E_c = ½ Σ_i m_i ṙ_i² = ½ q̇ᵀ M q̇ + bᵀ q̇ + T₀  (§2-3, §2-6).
+    """(M, b, T₀) with E_c = ½ Σ_i m_i ṙ_i² = ½ q̇ᵀ M q̇ + bᵀ q̇ + T₀  (§2-3, §2-6)::
 
         M_αβ = Σ_i m_i ∂r_i/∂q_α · ∂r_i/∂q_β,   b_α = Σ_i m_i ∂r_i/∂q_α · ∂r_i/∂t,
         T₀ = ½ Σ_i m_i (∂r_i/∂t)²,
@@ -220,7 +220,7 @@ def kinetic_energy_parts(
 
 
 def christoffel_forcing(M, b, T0, U, forces, coords) -> sp.Matrix:
-    """F of M q̈ = F: Lagrange's equations of L = ½ q̇ᵀ M q̇ + bᵀ q̇ + T₀ − U with forces Φ.
+    """F of M q̈ = F, Lagrange's equations of L = ½ q̇ᵀ M q̇ + bᵀ q̇ + T₀ − U with forces Φ::
 
         F_α = Φ_α − Σ_βγ Γ_α,βγ q̇_β q̇_γ − Σ_β (∂_t M_αβ + ∂_β b_α − ∂_α b_β) q̇_β
               − ∂_t b_α + ∂_α T₀ − ∂_α U,

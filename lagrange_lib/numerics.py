@@ -7,22 +7,22 @@ and turns them into Python code for ``scipy.integrate.solve_ivp``:
     y = [q_1 … q_n, q̇_1 … q̇_n],   rhs(t, y) = [q̇, q̈],   q̈ = M⁻¹ F.
 
 Code is generated once per set of equations, in four steps that the JavaScript generator
-(:mod:`lagrange_lib.javascript`) shares:
+(``lagrange_lib.javascript``) shares:
 
-1. :func:`check_symbols`: every symbol is a coordinate, a velocity, a parameter or t;
-2. :func:`canonical_symbols`: q, q̇ and the parameters renamed ``_q0…``, ``_v0…``, ``_p0…``;
-3. :func:`model_functions`: which functions are written, each a name, its arguments and
+1. ``check_symbols``: every symbol is a coordinate, a velocity, a parameter or t;
+2. ``canonical_symbols``: q, q̇ and the parameters renamed ``_q0…``, ``_v0…``, ``_p0…``;
+3. ``model_functions``: which functions are written, each a name, its arguments and
    the expressions it returns (the accelerations solved symbolically for up to
    :data:`SOLVE_SYMBOLICALLY_UP_TO` coordinates, beyond them M and F for a linear solve;
    the energy function h, its scale (T, U), the power dh/dt of the forces);
-4. :func:`common_subexpressions`: the shared subexpressions and results of one function,
+4. ``common_subexpressions``: the shared subexpressions and results of one function,
    printed by a sympy code printer; the Python writer below puts a signature and a return
    around them (as ``lambdify`` does), the JavaScript writer its own.
 
 The parameters stay arguments of an outer factory, so new parameter values only re-bind
 (:meth:`ModelCode.bind`). Each model has a scalar path (``math`` on floats, for one state)
 and a vectorised path (``numpy`` on arrays, for an ensemble of states at once). The
-generated source is registered with :mod:`linecache`, so a traceback shows its lines.
+generated source is registered with ``linecache``, so a traceback shows its lines.
 """
 
 from __future__ import annotations
@@ -550,8 +550,10 @@ class Trajectory:
     ----------
     t : ndarray, shape (m,)
         The times.
-    q, qdot : ndarray, shape (n, m)
-        Coordinates and velocities, like ``solve_ivp``'s ``y``.
+    q : ndarray, shape (n, m)
+        The coordinates, like the first half of ``solve_ivp``'s ``y``.
+    qdot : ndarray, shape (n, m)
+        The velocities, the second half.
     energy : ndarray, shape (m,)
         The energy function h along the motion.
     work : ndarray, shape (m,)

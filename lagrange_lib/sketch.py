@@ -11,7 +11,7 @@ A sketch is a list of small frozen dataclasses (:class:`Rod`, :class:`Spring`, :
 A primitive draws itself on a *pen*, a renderer with three operations,
 ``line(style, points)``, ``circle(style, centre, radius)`` and ``marker(style, point)``, so
 the same description is drawn by matplotlib (:mod:`lagrange_lib.plotting`) and, through
-:meth:`Primitive.to_data`, by the browser's canvas (:mod:`lagrange_lib.javascript`). A new
+:meth:`Primitive.to_data`, by the browser's canvas. A new
 primitive is one class here, plus its few lines in the browser's renderer.
 
 A :class:`View` says which Cartesian axes are drawn, whether the second one points down, which
@@ -32,6 +32,8 @@ from .coordinates import as_expression
 from .errors import LagrangeError, LagrangeTypeError
 
 __all__ = [
+    "Primitive",
+    "Pen",
     "Rod",
     "Rope",
     "Track",

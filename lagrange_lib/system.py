@@ -187,7 +187,7 @@ class System:
 
     @property
     def dof(self) -> int:
-        """n: the number of generalized coordinates, one per degree of freedom  (§2-1)."""
+        """n, the number of generalized coordinates, one per degree of freedom  (§2-1)."""
         return len(self.coordinates)
 
     @cached_property
@@ -200,7 +200,7 @@ class System:
 
     @property
     def jacobians(self) -> tuple[sp.Matrix, ...]:
-        """∂r_i/∂q_α for every particle: a (components × n) matrix each  (§2-2)."""
+        """∂r_i/∂q_α for every particle, a (components × n) matrix each  (§2-2)."""
         return tuple(self._plain.unplain(r.jacobian(self._plain.q)) for r in self._plain_positions)
 
     @property
@@ -237,7 +237,7 @@ class System:
 
     @property
     def kinetic_energy_parts(self) -> tuple[sp.Expr, sp.Expr, sp.Expr]:
-        """(T₂, T₁, T₀): the parts of E_c quadratic, linear and free of the velocities.
+        """(T₂, T₁, T₀), the parts of E_c quadratic, linear and free of the velocities.
 
         T₂ = ½ q̇ᵀ M q̇, T₁ = Σ_α b_α q̇_α with b_α = Σ_i m_i ∂r_i/∂q_α · ∂r_i/∂t, and
         T₀ = ½ Σ_i m_i (∂r_i/∂t)². T₁ and T₀ vanish for a scleronomic system.
@@ -311,7 +311,7 @@ class System:
 
     @property
     def equations_of_motion(self) -> tuple[sp.Matrix, sp.Matrix]:
-        """(M, F) with M(q, t) q̈ = F(q, q̇, t): Lagrange's equations, linear in q̈  (§2-3)."""
+        """(M, F) with M(q, t) q̈ = F(q, q̇, t), Lagrange's equations linear in q̈  (§2-3)."""
         M, F = self._plain_equations_of_motion
         return self._plain.unplain(M), self._plain.unplain(F)
 
@@ -332,7 +332,7 @@ class System:
 
     @property
     def accelerations(self) -> dict:
-        """{q̈_α: expression}: M q̈ = F solved for all accelerations together  (§2-3)."""
+        """{q̈_α → expression}, M q̈ = F solved for all accelerations together  (§2-3)."""
         acc = self._plain_accelerations
         return {c.diff(t, 2): self._plain.unplain(acc[i]) for i, c in enumerate(self.coordinates)}
 
@@ -364,7 +364,7 @@ class System:
 
     @cached_property
     def cyclic_coordinates(self) -> tuple:
-        """The coordinates absent from L (∂L/∂q_α = 0): their momenta are conserved  (§2-4)."""
+        """The coordinates absent from L (∂L/∂q_α = 0), whose momenta are conserved  (§2-4)."""
         L = self._plain_lagrangian
         return tuple(
             c for c, q in zip(self.coordinates, self._plain.q, strict=True) if is_zero(L.diff(q))
@@ -372,7 +372,7 @@ class System:
 
     @property
     def conserved_quantities(self) -> dict:
-        """{name: expression} of the first integrals the Lagrangian shows at once  (§2-4, §2-5).
+        """{name → expression} of the first integrals the Lagrangian shows at once  (§2-4, §2-5).
 
         ``p_<q>`` for each cyclic coordinate q on which Φ does no work (Φ_q = 0), and
         ``h``, the energy function, when ∂L/∂t = 0 and there are no generalized forces.
@@ -553,7 +553,7 @@ class System:
 
     @property
     def state_names(self) -> tuple[str, ...]:
-        """The names of the state's components: the coordinates, then ``<name>_dot``."""
+        """The names of the state's components, the coordinates and then ``<name>_dot``."""
         names = self._plain.names
         return (*names, *(f"{n}_dot" for n in names))
 

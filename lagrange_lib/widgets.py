@@ -211,7 +211,7 @@ class Explorer:
 
     @property
     def sliders(self) -> dict:
-        """Every slider by name: the parameters', then the initial state's."""
+        """Every slider by name, the parameters' and then the initial state's."""
         return {**self.parameter_sliders, **self.initial_sliders}
 
     @property

@@ -129,6 +129,7 @@ def main() -> int:
     key = library_hash()
     if not key_file.is_file() or key_file.read_text() != key:
         cache.clear_cache()
+        key_file.parent.mkdir(parents=True, exist_ok=True)
         key_file.write_text(key)
 
     pending = []
