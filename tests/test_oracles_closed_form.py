@@ -10,9 +10,7 @@ from lagrange_lib import (
     System,
     coordinates,
     cylindrical,
-    energy_function,
     generalized_forces,
-    lagrange_equations,
     metric_tensor,
     polar,
     spherical,
@@ -21,11 +19,25 @@ from lagrange_lib import (
 from lagrange_lib import catalogue as cat
 
 
+def _even_sine_power(e) -> bool:
+    return isinstance(e, sp.Pow) and isinstance(e.base, sp.sin) and e.exp.is_even and e.exp > 0
+
+
 def zero(expr) -> bool:
-    """Zero after simplification; a matrix is zero when every entry is."""
+    """Zero after simplification; a matrix is zero when every entry is.
+
+    The quick way first: expanded, with sin²ᵏu written as (1 − cos²u)ᵏ, most of these
+    differences cancel term by term; sympy's simplify decides the others.
+    """
     if isinstance(expr, sp.MatrixBase):
         return all(zero(e) for e in expr)
-    return sp.simplify(sp.expand(expr)) == 0
+    e = sp.expand(expr)
+    if e == 0:
+        return True
+    e = sp.expand(
+        e.replace(_even_sine_power, lambda a: (1 - sp.cos(a.base.args[0]) ** 2) ** (a.exp // 2))
+    )
+    return e == 0 or sp.simplify(e) == 0
 
 
 def params(system):
@@ -235,8 +247,13 @@ def test_bead_on_rotating_hoop_jacobi_integral_is_not_the_energy():
 def test_driven_support_has_a_velocity_linear_part_and_dh_dt_is_minus_dl_dt():
     s = cat.driven_support_pendulum()
     (phi,) = s.coordinates
+    p = params(s)
+    m, l, a, w = p["m"], p["l"], p["a"], p["omega"]
+    # ṙ = (−a ω sin ωt + l cos φ φ̇, −l sin φ φ̇) for the pivot at x = a cos ωt:
     T2, T1, T0 = s.kinetic_energy_parts
-    assert T1 != 0 and T0 != 0
+    assert zero(T2 - m * l**2 * d(phi) ** 2 / 2)
+    assert zero(T1 + m * a * w * l * sp.sin(w * t) * sp.cos(phi) * d(phi))
+    assert zero(T0 - m * a**2 * w**2 * sp.sin(w * t) ** 2 / 2)
     dh = s.energy_function.diff(t).subs(d(phi, 2), s.accelerations[d(phi, 2)])
     # ∂L/∂t at fixed q, q̇:
     v, q = sp.symbols("v q")
@@ -266,35 +283,67 @@ CATALOGUE = [
 
 @pytest.mark.parametrize("make", CATALOGUE, ids=lambda f: f.__name__)
 def test_definitions_hold_on_every_catalogue_system(make):
+    # Everything again from the positions r_i(q, t) with sympy alone: ṙ_i by sympy's d/dt
+    # (the chain rule on coordinates that are functions of t), E_c = ½ Σ m ṙ², L = E_c − U,
+    # Φ_α = Σ F_i · ∂r_i/∂q_α, and the residuals d/dt ∂L/∂q̇ − ∂L/∂q − Φ by sympy's diff.
     s = make()
-    # T from the velocities, directly: ½ Σ m ṙ².
-    T = sum(m * (v.T * v)[0] for m, v in zip(s.masses, s.velocities, strict=True)) / 2
-    assert zero(s.kinetic_energy - T)
-    # The mass matrix is the Hessian of T in the velocities.
     qd = [d(c) for c in s.coordinates]
-    hessian = sp.Matrix([[s.kinetic_energy.diff(a).diff(b) for b in qd] for a in qd])
+    velocities = [r.diff(t) for r in s.positions]
+    T = sum(m * (v.T * v)[0] for m, v in zip(s.masses, velocities, strict=True)) / 2
+    L = T - s.potential
+    forces = s.forces or [sp.zeros(s.dimension, 1)] * len(s.particles)
+    Phi = [
+        sum((F.T * r.diff(c))[0] for F, r in zip(forces, s.positions, strict=True))
+        for c in s.coordinates
+    ]
+    assert zero(s.kinetic_energy - T)
+    assert zero(s.lagrangian - L)
+    assert all(zero(ours - theirs) for ours, theirs in zip(s.generalized_forces, Phi, strict=True))
+    # M is the Hessian of E_c in the velocities; E_c splits into T₂ + T₁ + T₀ by degree.
+    hessian = sp.Matrix([[T.diff(a).diff(b) for b in qd] for a in qd])
     assert zero(s.metric - hessian)
-    # Residuals equal the generic operator with the generalized forces.
-    generic = lagrange_equations(s.lagrangian, s.coordinates, s.generalized_forces)
-    for ours, theirs in zip(s.equations, generic, strict=True):
-        assert zero(sp.expand_trig(ours - theirs))
-    # h by its definition Σ p q̇ − L; equal to E_c + U when scleronomic.
-    assert zero(s.energy_function - energy_function(s.lagrangian, s.coordinates))
-    if s.is_scleronomic:
-        assert zero(s.energy_function - (s.kinetic_energy + s.potential))
-    # p = ∂L/∂q̇.
+    at_rest = {v: 0 for v in qd}
+    T2 = (sp.Matrix(qd).T * hessian * sp.Matrix(qd))[0] / 2
+    T0 = T.subs(at_rest)
+    parts = s.kinetic_energy_parts
+    assert zero(parts[0] - T2) and zero(parts[1] - (T - T2 - T0)) and zero(parts[2] - T0)
+    for ours, c, v, phi in zip(s.equations, s.coordinates, qd, Phi, strict=True):
+        assert zero(sp.expand_trig(ours - (L.diff(v).diff(t) - L.diff(c) - phi)))
+    # p = ∂L/∂q̇ and h = Σ p q̇ − L of the Lagrangian built here; h = E_c + U when scleronomic.
     for p, v in zip(s.momenta, qd, strict=True):
-        assert zero(p - s.lagrangian.diff(v))
+        assert zero(p - L.diff(v))
+    h = sum(L.diff(v) * v for v in qd) - L
+    assert zero(s.energy_function - h)
+    if s.is_scleronomic:
+        assert zero(h - (T + s.potential))
 
 
-def test_conserved_quantities_of_the_spherical_pendulum_and_the_cone():
+def test_conserved_quantities_of_the_spherical_pendulum_the_cone_and_a_damped_pendulum():
     s = cat.spherical_pendulum()
     th, ph = s.coordinates
     p = params(s)
     assert s.cyclic_coordinates == (ph,)
-    assert zero(s.conserved_quantities["p_phi"] - p["m"] * p["l"] ** 2 * sp.sin(th) ** 2 * d(ph))
+    cq = s.conserved_quantities
+    assert set(cq) == {"p_phi", "h"}
+    assert zero(cq["p_phi"] - p["m"] * p["l"] ** 2 * sp.sin(th) ** 2 * d(ph))
+    # On the cone z = ρ cot α: p_φ = m ρ² φ̇ (the angular momentum about the axis, m (x ẏ − y ẋ))
+    # and h = ½ m (ρ̇²/sin²α + ρ² φ̇²) + m g ρ cot α.
+    cone = cat.particle_on_cone()
+    rho, phi = cone.coordinates
+    p = params(cone)
+    m, g, alpha = p["m"], p["g"], p["alpha"]
+    assert cone.cyclic_coordinates == (phi,)
+    cq = cone.conserved_quantities
+    assert set(cq) == {"p_phi", "h"}
+    x, y = rho * sp.cos(phi), rho * sp.sin(phi)
+    assert zero(cq["p_phi"] - m * (x * d(y) - y * d(x)))
+    h = m / 2 * (d(rho) ** 2 / sp.sin(alpha) ** 2 + rho**2 * d(phi) ** 2) + m * g * rho / sp.tan(
+        alpha
+    )
+    assert zero(cq["h"] - h)
+    # Drag does work and φ appears in L: nothing is conserved.
     damped = cat.damped_pendulum()
-    assert damped.conserved_quantities == {}
+    assert damped.cyclic_coordinates == () and damped.conserved_quantities == {}
 
 
 # --- exact solutions make the residuals vanish -----------------------------------------------
