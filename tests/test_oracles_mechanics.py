@@ -13,7 +13,6 @@ from oracles import (
     random_state,
 )
 
-from lagrange_lib import lagrange_equations, solve_accelerations
 from lagrange_lib.catalogue import (
     double_pendulum,
     n_link_pendulum,
@@ -87,20 +86,3 @@ def test_accelerations_are_solved_jointly_and_agree_with_the_oracle():
         numeric = [float(acc[c.diff(c.args[0], 2)].subs(subs).subs(at_q)) for c in dp.coordinates]
         theirs = by_name(values, (M_o.free_symbols | F_o.free_symbols) - {q_o[0].args[0]})
         assert np.allclose(numeric, numeric_accelerations(M_o, F_o, q_o, theirs, q, v), rtol=1e-10)
-
-
-def test_lagrange_equations_of_the_lagrangian_equal_the_systems_equations():
-    # The generic operator on L and the Christoffel-symbol route of System agree exactly.
-    for system in (double_pendulum(), pendulum_on_cart(), n_link_pendulum(3)):
-        generic = lagrange_equations(system.lagrangian, system.coordinates)
-        for ours, theirs in zip(system.equations, generic, strict=True):
-            assert sp.simplify(sp.expand_trig(sp.expand(ours - theirs))) == 0
-
-
-def test_solve_accelerations_on_the_generic_equations():
-    system = pendulum_on_cart()
-    acc = solve_accelerations(
-        lagrange_equations(system.lagrangian, system.coordinates), system.coordinates
-    )
-    for key, value in system.accelerations.items():
-        assert sp.simplify(acc[key] - value) == 0

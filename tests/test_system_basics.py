@@ -14,8 +14,15 @@ from lagrange_lib import (
     PositionError,
     System,
     coordinates,
+    lagrange_equations,
+    solve_accelerations,
 )
-from lagrange_lib.catalogue import double_pendulum, simple_pendulum
+from lagrange_lib.catalogue import (
+    double_pendulum,
+    n_link_pendulum,
+    pendulum_on_cart,
+    simple_pendulum,
+)
 
 
 def test_pendulum_positions_follow_the_transformation_relations():
@@ -66,3 +73,26 @@ def test_bad_parameters_are_named():
         s.positions_at({"m": 1, "l": float("nan"), "g": 1}, [0.1])
     with pytest.raises(ParameterError, match="1 coordinate value"):
         s.positions_at({"m": 1, "l": 1, "g": 1}, [0.1, 0.2])
+
+
+# --- two routes through the library agree (consistency, not an independent oracle) ------------
+# The oracles are in test_oracles_mechanics.py and test_oracles_closed_form.py; these two only
+# check that the generic operator on L and the Christoffel-symbol route of System, and the
+# two ways of solving for q̈, give the same equations.
+
+
+def test_lagrange_equations_of_the_lagrangian_equal_the_systems_equations():
+    # The generic operator on L and the Christoffel-symbol route of System agree exactly.
+    for system in (double_pendulum(), pendulum_on_cart(), n_link_pendulum(3)):
+        generic = lagrange_equations(system.lagrangian, system.coordinates)
+        for ours, theirs in zip(system.equations, generic, strict=True):
+            assert sp.simplify(sp.expand_trig(sp.expand(ours - theirs))) == 0
+
+
+def test_solve_accelerations_on_the_generic_equations():
+    system = pendulum_on_cart()
+    acc = solve_accelerations(
+        lagrange_equations(system.lagrangian, system.coordinates), system.coordinates
+    )
+    for key, value in system.accelerations.items():
+        assert sp.simplify(acc[key] - value) == 0
