@@ -8,8 +8,9 @@ import matplotlib as mpl
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
+import sympy as sp
 
-from lagrange_lib import LagrangeError
+from lagrange_lib import LagrangeError, t
 from lagrange_lib import catalogue as cat
 from lagrange_lib.plotting import (
     AnimationTooLarge,
@@ -42,6 +43,18 @@ def test_configuration_drawing_puts_the_masses_where_the_relations_do():
     assert ax.yaxis_inverted()  # y points down, as in the text
 
 
+def sketch_point(system, values, ref, q, time=0.0):
+    """Where a sketch's point is, worked out here: a particle, a fixed point or r(q, t)."""
+    if isinstance(ref, int):
+        return system.positions_at(values, q, time)[ref]
+    subs = {p: values[str(p)] for p in system.parameters}
+    subs |= dict(zip(system.coordinates, q, strict=True)) | {t: time}
+    point = np.zeros(system.dimension)
+    components = list(ref)
+    point[: len(components)] = [float(sp.sympify(c).subs(subs)) for c in components]
+    return point
+
+
 @pytest.mark.parametrize(
     ("make", "params", "q"),
     [
@@ -58,13 +71,39 @@ def test_configuration_drawing_puts_the_masses_where_the_relations_do():
     ],
 )
 def test_every_sketch_draws(make, params, q):
+    # Every primitive is drawn where the system's own relations put it, worked out here from
+    # the sketch: rods, ropes and tracks end at their two points, a spring's coil starts and
+    # ends at them, a support sits at its point, a wheel is centred on its point with its
+    # radius, and each mass is at its position (the view's axes of it).
     s = make()
     ax = draw_configuration(s, params, q)
-    kinds = {item[0] for item in s.sketch}
-    if "pulley" in kinds or "circle" in kinds:
-        assert ax.patches
-    if "spring" in kinds:
-        assert any(len(line.get_xdata()) > 10 for line in ax.lines)
+    view = s.view or {}
+    axes = list(view.get("axes", (0, 1) if s.dimension == 2 else (0, 2)))
+    drawn = view.get("positions")
+    if drawn is None:
+        masses = s.positions_at(params, q)[:, axes]
+    else:
+        masses = np.array([sketch_point(s, params, r, q)[axes] for r in drawn])
+    assert np.allclose(ax.collections[0].get_offsets(), masses)
+    lines, patches = iter(ax.lines), iter(ax.patches)
+    for kind, *refs in s.sketch:
+        if kind in ("pulley", "circle"):
+            patch = next(patches)
+            centre = sketch_point(s, params, refs[0], q)[axes]
+            assert np.allclose(patch.center, centre)
+            radius = sp.sympify(refs[1]).subs({p: params[str(p)] for p in s.parameters})
+            assert patch.radius == pytest.approx(float(radius))
+            continue
+        line = next(lines)
+        ends = np.array(
+            [sketch_point(s, params, r, q)[axes] for r in refs[: 1 if kind == "support" else 2]]
+        )
+        data = np.column_stack([line.get_xdata(), line.get_ydata()])
+        if kind == "spring":
+            assert len(data) > 10 and np.allclose(data[[0, -1]], ends)
+        else:
+            assert np.allclose(data, ends), kind
+    assert next(lines, None) is None and next(patches, None) is None  # nothing else drawn
 
 
 def test_time_series_phase_and_energy_plots_show_the_trajectory():
