@@ -47,15 +47,6 @@ from lagrange_lib.catalogue import driven_support_pendulum, simple_pendulum
 
 LIBRARY_ERRORS = (LagrangeError, LagrangeTypeError)
 
-#: How many examples (explicit and generated) the tests of this module have run; each counts.
-EXAMPLES_RUN = 0
-
-
-def _count() -> None:
-    global EXAMPLES_RUN
-    EXAMPLES_RUN += 1
-
-
 FAST = settings(max_examples=150, deadline=None, database=None)
 MEDIUM = settings(max_examples=100, deadline=None, database=None)
 SLOW = settings(max_examples=40, deadline=None, database=None)
@@ -182,7 +173,6 @@ def function_coordinates(names):
     )
 )
 def test_coordinates_of_arbitrary_strings_and_lists(names):
-    _count()
     result = succeeds_or_refuses(coordinates, names)
     if not isinstance(result, Exception):
         assert isinstance(result, tuple) and result
@@ -192,14 +182,12 @@ def test_coordinates_of_arbitrary_strings_and_lists(names):
 @FAST
 @given(names=st.text(alphabet=" ,\t\n", max_size=6), as_list=st.booleans())
 def test_coordinates_refuses_no_names(names, as_list):
-    _count()
     refused(coordinates, [] if as_list else names, error=CoordinateError)
 
 
 @FAST
 @given(names=names_lists, data=st.data(), as_string=st.booleans())
 def test_coordinates_refuses_repeated_names(names, data, as_string):
-    _count()
     repeated = data.draw(st.sampled_from(names), label="repeated")
     listed = data.draw(st.permutations([*names, repeated]), label="listed")
     argument = ", ".join(listed) if as_string else listed
@@ -220,7 +208,6 @@ non_identifiers = st.one_of(
 @FAST
 @given(names=names_lists, bad=non_identifiers, data=st.data())
 def test_coordinates_refuses_non_identifiers(names, bad, data):
-    _count()
     where = data.draw(st.integers(0, len(names)), label="where")
     listed = [*names[:where], bad, *names[where:]]
     refused(coordinates, listed, names=[repr(bad)], error=CoordinateError)
@@ -242,7 +229,6 @@ def test_coordinates_refuses_non_identifiers(names, bad, data):
     data=st.data(),
 )
 def test_coordinates_refuses_numbers_and_other_non_names_in_lists(names, bad, data):
-    _count()
     where = data.draw(st.integers(0, len(names)), label="where")
     listed = [*names[:where], bad, *names[where:]]
     refused(coordinates, listed, names=[shown(bad) if isinstance(bad, sp.Basic) else repr(bad)])
@@ -253,7 +239,6 @@ def test_coordinates_refuses_numbers_and_other_non_names_in_lists(names, bad, da
 @example(names=5)
 @example(names=None)
 def test_coordinates_refuses_non_sequences(names):
-    _count()
     refused(coordinates, names)
 
 
@@ -282,7 +267,6 @@ bad_coordinates = st.one_of(
 @FAST
 @given(names=st.lists(identifiers, max_size=3, unique=True), bad=bad_coordinates, data=st.data())
 def test_check_coordinates_refuses_non_coordinates(names, bad, data):
-    _count()
     good = function_coordinates(names)
     where = data.draw(st.integers(0, len(good)), label="where")
     listed = [*good[:where], bad, *good[where:]]
@@ -295,7 +279,6 @@ def test_check_coordinates_refuses_non_coordinates(names, bad, data):
 @FAST
 @given(names=names_lists, data=st.data())
 def test_check_coordinates_refuses_repeated_coordinates(names, data):
-    _count()
     good = function_coordinates(names)
     repeated = data.draw(st.sampled_from(good), label="repeated")
     listed = data.draw(st.permutations([*good, repeated]), label="listed")
@@ -305,7 +288,6 @@ def test_check_coordinates_refuses_repeated_coordinates(names, data):
 @FAST
 @given(coords=st.one_of(junk, st.lists(st.one_of(bad_coordinates, st.sampled_from([q1, q2])))))
 def test_check_coordinates_of_arbitrary_input(coords):
-    _count()
     result = succeeds_or_refuses(check_coordinates, coords)
     if not isinstance(result, Exception):
         assert isinstance(result, tuple) and result
@@ -352,7 +334,6 @@ malformed_positions = st.one_of(
 @example(position=None)
 @example(position=[None, X])
 def test_particle_refuses_malformed_positions(position):
-    _count()
     refused(Particle, m, position, names=["position"])
 
 
@@ -364,7 +345,6 @@ def test_particle_refuses_malformed_positions(position):
 )
 @example(position=[X, Y], text="x", where=0)
 def test_particle_refuses_strings_in_positions(position, text, where):
-    _count()
     position = [*position[:where], text, *position[where:]][:3]
     refused(Particle, m, position, names=["position"])
 
@@ -406,14 +386,12 @@ malformed_masses = st.one_of(
 @example(mass=None, position=[X, Y])
 @example(mass=[1, 2], position=[X, Y])
 def test_particle_refuses_malformed_masses(mass, position):
-    _count()
     refused(Particle, mass, position, names=["mass"])
 
 
 @FAST
 @given(mass=st.one_of(junk, malformed_masses), position=st.one_of(junk, malformed_positions))
 def test_particle_of_arbitrary_input(mass, position):
-    _count()
     result = succeeds_or_refuses(Particle, mass, position)
     if not isinstance(result, Exception):
         assert result.position.shape in ((2, 1), (3, 1))
@@ -436,7 +414,6 @@ def _plane_particles(coords, n):
 )
 @example(names=["q"], stray_name="w", of_time=True, shape="sum")
 def test_system_refuses_a_function_of_t_that_is_not_a_coordinate(names, stray_name, of_time, shape):
-    _count()
     if stray_name in names:
         stray_name = stray_name + "_stray"
     coords = function_coordinates(names)
@@ -450,7 +427,6 @@ def test_system_refuses_a_function_of_t_that_is_not_a_coordinate(names, stray_na
 @MEDIUM
 @given(names=names_lists, n=st.integers(1, 3), k=st.integers(0, 5), dim=st.sampled_from([2, 3]))
 def test_system_refuses_the_wrong_number_of_forces(names, n, k, dim):
-    _count()
     if k == n:
         k = n + 1
     coords = function_coordinates(names)
@@ -468,7 +444,6 @@ def test_system_refuses_the_wrong_number_of_forces(names, n, k, dim):
     data=st.data(),
 )
 def test_system_refuses_forces_of_the_wrong_dimension(names, n, dim, force_dim, data):
-    _count()
     if force_dim == dim:
         force_dim = 5 - dim  # 2 → 3, 3 → 2
     coords = function_coordinates(names)
@@ -497,7 +472,6 @@ non_particles = st.one_of(
 @MEDIUM
 @given(n=st.integers(0, 3), bad=non_particles, data=st.data())
 def test_system_refuses_non_particles_in_the_list(n, bad, data):
-    _count()
     particles = _plane_particles([q1], n)
     where = data.draw(st.integers(0, n), label="where")
     listed = [*particles[:where], bad, *particles[where:]]
@@ -513,14 +487,12 @@ def test_system_refuses_non_particles_in_the_list(n, bad, data):
 @example(particles=5)
 @example(particles=None)
 def test_system_refuses_particles_that_are_no_sequence(particles):
-    _count()
     refused(System, particles, [q1])
 
 
 @MEDIUM
 @given(n2=st.integers(1, 3), n3=st.integers(1, 3), data=st.data())
 def test_system_refuses_mixed_plane_and_space_particles(n2, n3, data):
-    _count()
     flat = [Particle(m, sp.Matrix([q1 + i, q2])) for i in range(n2)]
     space = [Particle(m, sp.Matrix([q1, q2, i])) for i in range(n3)]
     particles = data.draw(st.permutations(flat + space), label="particles")
@@ -530,7 +502,6 @@ def test_system_refuses_mixed_plane_and_space_particles(n2, n3, data):
 @MEDIUM
 @given(names=names_lists, dim=st.sampled_from([2, 3]))
 def test_system_refuses_plain_symbols_as_coordinates(names, dim):
-    _count()
     symbols = [sp.Symbol(n) for n in names]
     position = sp.Matrix([symbols[i % len(symbols)] for i in range(dim)])
     refused(System, [Particle(m, position)], symbols, names=[symbols[0]], error=CoordinateError)
@@ -553,7 +524,6 @@ def _small_system_uses(system) -> None:
 )
 @example(forces=5, n=1)
 def test_system_of_arbitrary_forces(forces, n):
-    _count()
     particles = [Particle(m, sp.Matrix([q1 * (i + 1), q2])) for i in range(n)]
     system = succeeds_or_refuses(System, particles, [q1, q2], forces=forces)
     if not isinstance(system, Exception):
@@ -570,7 +540,6 @@ def test_system_of_arbitrary_forces(forces, n):
 @example(potential=[1, 2])
 @example(potential=X > 0)
 def test_system_of_arbitrary_potential(potential):
-    _count()
     particle = Particle(m, sp.Matrix([q1, q2]))
     system = succeeds_or_refuses(System, [particle], [q1, q2], potential=potential)
     if not isinstance(system, Exception):
@@ -580,7 +549,6 @@ def test_system_of_arbitrary_potential(potential):
 @MEDIUM
 @given(particles=st.lists(st.one_of(junk, non_particles), max_size=3), coords=junk)
 def test_system_of_arbitrary_particles_and_coordinates(particles, coords):
-    _count()
     succeeds_or_refuses(System, particles, coords)
 
 
@@ -591,7 +559,6 @@ def test_system_of_arbitrary_particles_and_coordinates(particles, coords):
 @given(position=malformed_positions, functions=st.booleans())
 @example(position=[[], 0, 0], functions=False)
 def test_metric_tensor_refuses_malformed_positions(position, functions):
-    _count()
     coords = [q1, q2] if functions else [X, Y]
     refused(metric_tensor, position, coords, names=["position"])
 
@@ -600,7 +567,6 @@ def test_metric_tensor_refuses_malformed_positions(position, functions):
 @given(names=names_lists, data=st.data(), functions=st.booleans())
 @example(names=["x"], data=None, functions=False)
 def test_metric_tensor_refuses_repeated_coordinates(names, data, functions):
-    _count()
     coords = function_coordinates(names) if functions else [sp.Symbol(n) for n in names]
     if data is None:  # the explicit example: [x, x]
         repeated, listed = coords[0], [coords[0], coords[0]]
@@ -616,14 +582,12 @@ def test_metric_tensor_refuses_repeated_coordinates(names, data, functions):
 @example(coords=None)
 @example(coords=5)
 def test_metric_tensor_of_arbitrary_coordinates(coords):
-    _count()
     succeeds_or_refuses(metric_tensor, sp.Matrix([X * Y, q1, X]), coords)
 
 
 @FAST
 @given(n=st.integers(1, 3), k=st.integers(0, 4), functions=st.booleans())
 def test_generalized_forces_refuses_mismatched_lengths(n, k, functions):
-    _count()
     if k == n:
         k = n + 1
     coords = [q1, q2] if functions else [X, Y]
@@ -637,7 +601,6 @@ def test_generalized_forces_refuses_mismatched_lengths(n, k, functions):
     n=st.integers(1, 3), dim=st.sampled_from([2, 3]), force_dim=st.integers(0, 5), data=st.data()
 )
 def test_generalized_forces_refuses_mismatched_shapes(n, dim, force_dim, data):
-    _count()
     if force_dim == dim:
         force_dim = 5 - dim
     positions = [sp.Matrix([X * (i + 1), *[Y] * (dim - 1)]) for i in range(n)]
@@ -658,7 +621,6 @@ def test_generalized_forces_refuses_mismatched_shapes(n, dim, force_dim, data):
 @example(forces=0, positions=[[X, Y]], coords=[X, Y])
 @example(forces=[[1, 2]], positions=5, coords=[X, Y])
 def test_generalized_forces_of_arbitrary_input(forces, positions, coords):
-    _count()
     succeeds_or_refuses(generalized_forces, forces, positions, coords)
 
 
@@ -669,7 +631,6 @@ def test_generalized_forces_of_arbitrary_input(forces, positions, coords):
 @given(text=st.text(max_size=10), names=names_lists)
 @example(text="m*q1**2/2", names=["q1"])
 def test_lagrange_equations_refuses_a_string_lagrangian(text, names):
-    _count()
     refused(
         lagrange_equations,
         text,
@@ -682,7 +643,6 @@ def test_lagrange_equations_refuses_a_string_lagrangian(text, names):
 @FAST
 @given(names=names_lists, k=st.integers(0, 5), as_matrix=st.booleans())
 def test_lagrange_equations_refuses_the_wrong_number_of_forces(names, k, as_matrix):
-    _count()
     coords = function_coordinates(names)
     if k == len(coords):
         k += 1
@@ -696,7 +656,6 @@ def test_lagrange_equations_refuses_the_wrong_number_of_forces(names, k, as_matr
 @FAST
 @given(names=st.lists(identifiers, max_size=3, unique=True), bad=bad_coordinates, data=st.data())
 def test_lagrange_equations_refuses_bad_coordinates(names, bad, data):
-    _count()
     good = function_coordinates(names)
     where = data.draw(st.integers(0, len(good)), label="where")
     listed = [*good[:where], bad, *good[where:]]
@@ -712,14 +671,12 @@ def test_lagrange_equations_refuses_bad_coordinates(names, bad, data):
 )
 @example(L=q1.diff(t) ** 2, coords=[q1], forces=5)
 def test_lagrange_equations_of_arbitrary_input(L, coords, forces):
-    _count()
     succeeds_or_refuses(lagrange_equations, L, coords, forces)
 
 
 @FAST
 @given(names=names_lists, k=st.integers(0, 5))
 def test_solve_accelerations_refuses_the_wrong_number_of_equations(names, k):
-    _count()
     coords = function_coordinates(names)
     n = len(coords)
     if k == n:
@@ -738,7 +695,6 @@ def test_solve_accelerations_refuses_the_wrong_number_of_equations(names, k):
 )
 @example(names=["x", "y"], mass=m, absent_first=False, dim=2)
 def test_a_coordinate_absent_from_the_kinetic_energy_is_named(names, mass, absent_first, dim):
-    _count()
     present, absent = coordinates(names)
     coords = [absent, present] if absent_first else [present, absent]
     system = System([Particle(mass, sp.Matrix([present, *[0] * (dim - 1)]))], coords)
@@ -759,7 +715,6 @@ def test_a_coordinate_absent_from_the_kinetic_energy_is_named(names, mass, absen
 )
 @example(equations=5, coords=[q1])
 def test_solve_accelerations_of_arbitrary_input(equations, coords):
-    _count()
     succeeds_or_refuses(solve_accelerations, equations, coords)
 
 
@@ -782,7 +737,6 @@ bad_variables = st.one_of(
 @given(text=st.text(max_size=8), extra=st.lists(polynomials, max_size=2), where=st.integers(0, 2))
 @example(text="x**2 + y**2 - 1", extra=[], where=0)
 def test_degrees_of_freedom_refuses_string_constraints(text, extra, where):
-    _count()
     constraints = [*extra[:where], text, *extra[where:]]
     refused(degrees_of_freedom, constraints, [X, Y], names=[repr(text)], error=LagrangeTypeError)
 
@@ -790,7 +744,6 @@ def test_degrees_of_freedom_refuses_string_constraints(text, extra, where):
 @MEDIUM
 @given(bad=bad_variables, where=st.integers(0, 2))
 def test_degrees_of_freedom_refuses_non_symbol_coordinates(bad, where):
-    _count()
     variables = [X, Y][:where] + [bad] + [X, Y][where:]
     refused(degrees_of_freedom, [X**2 + Y**2 - 1], variables, names=[repr(bad)])
     refused(classify_constraint, X**2 + Y**2 - 1, variables, names=[repr(bad)])
@@ -799,7 +752,6 @@ def test_degrees_of_freedom_refuses_non_symbol_coordinates(bad, where):
 @MEDIUM
 @given(names=names_lists, data=st.data())
 def test_degrees_of_freedom_refuses_repeated_or_no_coordinates(names, data):
-    _count()
     symbols = [sp.Symbol(n) for n in names]
     refused(degrees_of_freedom, [symbols[0]], [], error=ConstraintError)
     repeated = data.draw(st.sampled_from(symbols), label="repeated")
@@ -811,7 +763,6 @@ def test_degrees_of_freedom_refuses_repeated_or_no_coordinates(names, data):
 @SLOW
 @given(constant=st.integers(-3, 3), other=st.sampled_from([Z, sp.Symbol("l"), t]))
 def test_degrees_of_freedom_refuses_constraints_on_none_of_the_coordinates(constant, other):
-    _count()
     constraint = other - constant
     refused(
         degrees_of_freedom,
@@ -834,7 +785,6 @@ def test_degrees_of_freedom_refuses_constraints_on_none_of_the_coordinates(const
 @example(constraints=None, variables=[X])
 @example(constraints=[X], variables=None)
 def test_degrees_of_freedom_of_arbitrary_input(constraints, variables):
-    _count()
     result = succeeds_or_refuses(degrees_of_freedom, constraints, variables)
     if not isinstance(result, Exception):
         assert isinstance(result, int) and result >= 0
@@ -847,7 +797,6 @@ def test_degrees_of_freedom_of_arbitrary_input(constraints, variables):
     coefficient=st.integers(1, 3),
 )
 def test_classify_constraint_refuses_velocities_it_cannot_place(names, stray_name, coefficient):
-    _count()
     coords = function_coordinates(names)
     if stray_name in names:
         stray_name += "_stray"
@@ -879,7 +828,6 @@ def test_classify_constraint_refuses_velocities_it_cannot_place(names, stray_nam
 )
 @example(constraint=X, variables=5)
 def test_classify_constraint_of_arbitrary_input(constraint, variables):
-    _count()
     succeeds_or_refuses(classify_constraint, constraint, variables)
 
 
@@ -892,7 +840,6 @@ coefficients = st.one_of(st.integers(-2, 2), st.sampled_from([X, Y, Z, sp.sin(Z)
     forms=st.lists(st.lists(coefficients, max_size=5), min_size=1, max_size=3),
 )
 def test_is_integrable_says_when_a_form_does_not_match_the_variables(m_vars, forms):
-    _count()
     variables = [X, Y, Z][:m_vars]
     lengths = [len(form) for form in forms]
     if all(n == m_vars for n in lengths):
@@ -912,7 +859,6 @@ def test_is_integrable_says_when_a_form_does_not_match_the_variables(m_vars, for
 )
 @example(text="x", where=0, as_variable=False)
 def test_is_integrable_refuses_strings(text, where, as_variable):
-    _count()
     if as_variable:
         variables = [X, Y]
         variables[where] = text
@@ -926,7 +872,6 @@ def test_is_integrable_refuses_strings(text, where, as_variable):
 @FAST
 @given(names=names_lists, data=st.data())
 def test_is_integrable_refuses_empty_and_repeated(names, data):
-    _count()
     symbols = [sp.Symbol(n) for n in names]
     refused(is_integrable, [], symbols, error=ConstraintError)
     refused(is_integrable, [[1]], [], error=ConstraintError)
@@ -952,7 +897,6 @@ def test_is_integrable_refuses_empty_and_repeated(names, data):
 @example(forms=[[1]], variables=None)
 @example(forms=5, variables=[X])
 def test_is_integrable_of_arbitrary_input(forms, variables):
-    _count()
     result = succeeds_or_refuses(is_integrable, forms, variables)
     if not isinstance(result, Exception):
         assert isinstance(result, bool)
@@ -976,7 +920,6 @@ DRIVEN_GOOD = {"m": 1.0, "l": 1.5, "g": 9.81, "a": 0.2, "omega": 2.0}
 
 
 def test_the_pendulum_has_the_parameters_these_tests_assume():
-    _count()
     assert [str(p) for p in PENDULUM.parameters] == sorted(GOOD)
     assert [str(p) for p in DRIVEN.parameters] == sorted(DRIVEN_GOOD)
     assert PENDULUM.positions_at(GOOD, [0.0]).shape == (1, 2)
@@ -985,7 +928,6 @@ def test_the_pendulum_has_the_parameters_these_tests_assume():
 @FAST
 @given(missing=st.sets(st.sampled_from(sorted(GOOD)), min_size=1), symbols=st.booleans())
 def test_positions_at_names_a_missing_parameter(missing, symbols):
-    _count()
     given_values = {k: v for k, v in GOOD.items() if k not in missing}
     if symbols:
         given_values = {sp.Symbol(k, positive=True): v for k, v in given_values.items()}
@@ -996,7 +938,6 @@ def test_positions_at_names_a_missing_parameter(missing, symbols):
 @FAST
 @given(unknown=st.sets(identifiers.map(lambda s: "zz_" + s), min_size=1, max_size=3))
 def test_positions_at_names_unknown_parameters(unknown):
-    _count()
     values = {**GOOD, **dict.fromkeys(unknown, 1.0)}
     refused(PENDULUM.positions_at, values, [0.1], names=sorted(unknown), error=ParameterError)
 
@@ -1016,7 +957,6 @@ def test_positions_at_names_unknown_parameters(unknown):
 @example(name="g", value="abc")
 @example(name="m", value=10**400)
 def test_positions_at_names_a_parameter_that_is_not_a_finite_number(name, value):
-    _count()
     values = {**GOOD, name: value}
     refused(PENDULUM.positions_at, values, [0.1], names=[f"parameter {name}"], error=ParameterError)
 
@@ -1037,7 +977,6 @@ def test_positions_at_names_a_parameter_that_is_not_a_finite_number(name, value)
     )
 )
 def test_positions_at_refuses_a_configuration_of_the_wrong_length(q):
-    _count()
     refused(PENDULUM.positions_at, GOOD, q, names=["phi(t)"], error=ParameterError)
 
 
@@ -1053,7 +992,6 @@ def test_positions_at_refuses_a_configuration_of_the_wrong_length(q):
 @example(q=[1j])
 @example(q=[[0.1], [0.1, 0.2]])
 def test_positions_at_refuses_a_configuration_that_is_not_numbers(q):
-    _count()
     refused(PENDULUM.positions_at, GOOD, q, error=ParameterError)
 
 
@@ -1075,7 +1013,6 @@ def test_positions_at_refuses_a_configuration_that_is_not_numbers(q):
 @example(parameters="m=1", q=[0.1])
 @example(parameters=GOOD, q=[math.nan])
 def test_positions_at_of_arbitrary_input(parameters, q):
-    _count()
     result = succeeds_or_refuses(PENDULUM.positions_at, parameters, q)
     if not isinstance(result, Exception):
         assert isinstance(result, np.ndarray)
@@ -1087,5 +1024,4 @@ def test_positions_at_of_arbitrary_input(parameters, q):
 @example(time=None)
 @example(time=1j)
 def test_positions_at_of_arbitrary_time(time):
-    _count()
     succeeds_or_refuses(DRIVEN.positions_at, DRIVEN_GOOD, [0.1], time)
