@@ -20,18 +20,18 @@ from sympy.physics.mechanics import Particle as MechanicsParticle
 from lagrange_lib import t
 
 
-def numeric_accelerations(M, F, coords, values: dict, q, qdot) -> np.ndarray:
-    """Solve M q̈ = F numerically at one state; coords are functions of a time symbol."""
+def numeric_accelerations(M, F, coords, values: dict, q, qdot, at_time=0.0) -> np.ndarray:
+    """Solve M q̈ = F numerically at one state and time; coords are functions of a time symbol."""
     subs = dict(values)
     time = coords[0].args[0]
     for c, v in zip(coords, qdot, strict=True):
         subs[c.diff(time)] = v
-    # Derivatives first, then the coordinates themselves.
+    # Derivatives first, then the coordinates themselves, then the time.
     Mn = sp.Matrix(M).subs(subs)
     Fn = sp.Matrix(F).subs(subs)
     back = {c: a for c, a in zip(coords, q, strict=True)}
-    Mn = np.array(Mn.subs(back).evalf(), dtype=float)
-    Fn = np.array(Fn.subs(back).evalf(), dtype=float).ravel()
+    Mn = np.array(Mn.subs(back).subs(time, at_time).evalf(), dtype=float)
+    Fn = np.array(Fn.subs(back).subs(time, at_time).evalf(), dtype=float).ravel()
     return np.linalg.solve(Mn, Fn)
 
 
@@ -81,6 +81,55 @@ def mechanics_pendulum_on_cart():
     return lm.mass_matrix, lm.forcing, [x, th]
 
 
+def mechanics_particle_in_turning_plane():
+    """A particle in a plane that turns about its normal by θ(t) = Ω t + A sin νt.
+
+    The coordinates (x, y) are measured along axes B that turn with the plane; two springs
+    along those axes hold the particle, U = ½ (k_x x² + k_y y²). The plane's angular
+    velocity θ̇ and acceleration θ̈ both change in time, so the Coriolis, centrifugal and
+    Euler forces all act on the particle seen from B.
+    """
+    x, y = dynamicsymbols("x y")
+    m, kx, ky, W, A, nu = sp.symbols("m k_x k_y Omega A nu", positive=True)
+    time = dynamicsymbols._t
+    N = ReferenceFrame("N")
+    B = N.orientnew("B", "Axis", [W * time + A * sp.sin(nu * time), N.z])
+    O = Point("O")
+    O.set_vel(N, 0)
+    P = O.locatenew("P", x * B.x + y * B.y)
+    P.set_vel(N, P.pos_from(O).dt(N))
+    particle = MechanicsParticle("p", P, m)
+    particle.potential_energy = (kx * x**2 + ky * y**2) / 2
+    lm = LagrangesMethod(Lagrangian(N, particle), [x, y])
+    lm.form_lagranges_equations()
+    return lm.mass_matrix, lm.forcing, [x, y]
+
+
+def mechanics_double_pendulum_on_driven_support():
+    """A double pendulum (y down) hung from a support driven round S(t) = (a cos νt, b sin νt)."""
+    q = dynamicsymbols("phi1 phi2")
+    m = sp.symbols("m1 m2", positive=True)
+    l = sp.symbols("l1 l2", positive=True)
+    g, a, b, nu = sp.symbols("g a b nu", positive=True)
+    time = dynamicsymbols._t
+    N = ReferenceFrame("N")
+    O = Point("O")
+    O.set_vel(N, 0)
+    S = O.locatenew("S", a * sp.cos(nu * time) * N.x + b * sp.sin(nu * time) * N.y)
+    S.set_vel(N, S.pos_from(O).dt(N))
+    prev, parts = S, []
+    for i in range(2):
+        P = prev.locatenew(f"P{i}", l[i] * sp.sin(q[i]) * N.x + l[i] * sp.cos(q[i]) * N.y)
+        P.set_vel(N, P.pos_from(O).dt(N))
+        particle = MechanicsParticle(f"p{i}", P, m[i])
+        particle.potential_energy = -m[i] * g * P.pos_from(O).dot(N.y)
+        parts.append(particle)
+        prev = P
+    lm = LagrangesMethod(Lagrangian(N, *parts), q)
+    lm.form_lagranges_equations()
+    return lm.mass_matrix, lm.forcing, q
+
+
 def random_state(rng, n, spread=np.pi):
     return rng.uniform(-spread, spread, n), rng.uniform(-2, 2, n)
 
@@ -90,6 +139,8 @@ __all__ = [
     "by_name",
     "mechanics_n_link",
     "mechanics_pendulum_on_cart",
+    "mechanics_particle_in_turning_plane",
+    "mechanics_double_pendulum_on_driven_support",
     "random_state",
     "t",
 ]

@@ -6,6 +6,12 @@ import numpy as np
 import pytest
 import sympy as sp
 from scipy.special import ellipk
+from systems import (
+    double_pendulum,
+    double_pendulum_on_driven_support,
+    particle_in_turning_plane,
+    pushed_central_force,
+)
 
 import lagrange_lib.numerics as numerics
 from lagrange_lib import (
@@ -189,6 +195,88 @@ def test_rheonomic_systems_keep_their_balance():
     )
     assert np.ptp(driven.energy) > 0.1  # the moving support feeds and drains energy
     assert driven.energy_drift < 1e-9  # … and h − W stays put
+
+
+def test_a_loose_integration_reports_a_large_drift_on_the_energy_scale_computed_by_hand():
+    # RK45 at rtol = atol = 1e-4 on a chaotic double pendulum loses energy visibly. The drift
+    # must say so: max |h − h0| over the characteristic energy max T + (max U − min U), with
+    # T, U and h = T + U written out by hand for this pendulum (y down).
+    p = {"m1": 1.0, "m2": 1.5, "l1": 1.0, "l2": 0.8, "g": 9.81}
+    m1, m2, l1, l2, g = (p[k] for k in ("m1", "m2", "l1", "l2", "g"))
+    s = double_pendulum()
+    times = np.linspace(0, 10, 1001)
+    loose = s.simulate(
+        p, [2.0, 2.0, 0, 0], (0, 10), t_eval=times, method="RK45", rtol=1e-4, atol=1e-4
+    )
+    (p1, p2), (w1, w2) = loose.q, loose.qdot
+    T = (m1 + m2) * l1**2 * w1**2 / 2 + m2 * l2**2 * w2**2 / 2
+    T += m2 * l1 * l2 * np.cos(p1 - p2) * w1 * w2
+    U = -(m1 + m2) * g * l1 * np.cos(p1) - m2 * g * l2 * np.cos(p2)
+    scale = T.max() + (U.max() - U.min())
+    assert loose.characteristic_energy == pytest.approx(scale, rel=1e-12), (
+        f"characteristic energy {loose.characteristic_energy:.6g}, by hand {scale:.6g}"
+    )
+    assert np.allclose(loose.energy, T + U, rtol=0, atol=1e-12 * scale)
+    drift = np.max(np.abs((T + U) - (T + U)[0])) / scale
+    assert loose.energy_drift == pytest.approx(drift, rel=1e-9), (
+        f"energy_drift {loose.energy_drift:.3g}, by hand {drift:.3g}"
+    )
+    assert loose.energy_drift > 1e-3, "about 3e-3: a loss the reader must be told about"
+    tight = s.simulate(p, [2.0, 2.0, 0, 0], (0, 10), t_eval=times)
+    assert tight.energy_drift < 1e-9
+
+
+def test_a_particle_in_a_turning_plane_moves_as_the_fixed_frame_sees_it():
+    # With equal springs the potential does not care how the plane turns: seen from the
+    # fixed frame the particle is an isotropic oscillator, X(t) = X0 cos ω0t + V0/ω0 sin ω0t,
+    # and in the plane's axes (x, y) = R(−θ(t)) X(t), with θ(t) = Ω t + A sin νt.
+    p = {"m": 0.8, "k_x": 2.0, "k_y": 2.0, "Omega": 1.7, "A": 0.4, "nu": 2.3}
+    s = particle_in_turning_plane()
+    times = np.linspace(0, 10, 401)
+    start = np.array([1.0, -0.5, 0.3, 0.8])
+    run = s.simulate(p, start, (0, 10), t_eval=times)
+    w0 = np.sqrt(p["k_x"] / p["m"])
+    rate0 = p["Omega"] + p["A"] * p["nu"]  # θ̇(0); θ(0) = 0
+    X0 = start[:2]
+    V0 = start[2:] + rate0 * np.array([-X0[1], X0[0]])  # V = ṙ_B + θ̇ ẑ × r
+    X = np.outer(X0, np.cos(w0 * times)) + np.outer(V0 / w0, np.sin(w0 * times))
+    theta = p["Omega"] * times + p["A"] * np.sin(p["nu"] * times)
+    x = np.cos(theta) * X[0] + np.sin(theta) * X[1]
+    y = -np.sin(theta) * X[0] + np.cos(theta) * X[1]
+    error = np.max(np.abs(run.q - np.array([x, y])))
+    assert error < 1e-8, f"the motion is {error:.3g} off the fixed frame's closed form"
+    assert np.ptp(run.energy) > 0.1  # h changes: the turning rate depends on time
+    assert run.energy_drift < 1e-9  # … by exactly ∫ −∂L/∂t dt
+
+
+def test_a_driven_support_feeds_energy_into_the_double_pendulum_and_the_balance_holds():
+    s = double_pendulum_on_driven_support()
+    p = {**DOUBLE, "a": 0.3, "b": 0.2, "nu": 2.5}
+    run = s.simulate(p, [0.5, -0.3, 0, 0], (0, 10))
+    assert np.ptp(run.energy) > 1.0
+    assert run.energy_drift < 1e-9
+    # At rest with the support at rest (a = b = 0) it is the plain double pendulum.
+    still = s.simulate({**p, "a": 0.0, "b": 0.0}, [0.5, -0.3, 0, 0], (0, 3), t_eval=[3.0])
+    plain = double_pendulum().simulate(DOUBLE, [0.5, -0.3, 0, 0], (0, 3), t_eval=[3.0])
+    assert np.allclose(still.y, plain.y, atol=1e-9)
+
+
+def test_a_tangential_push_changes_p_phi_by_its_torque_and_a_radial_one_does_not():
+    # p_φ = m r² φ̇ by hand; dp_φ/dt = Φ_φ = F0 r for the push along e_φ, 0 along e_r.
+    p = {"m": 1.0, "k": 1.0, "F0": 0.05}
+    times = np.linspace(0, 8, 2001)
+    start = [1.0, 0.0, 0.0, 1.0]  # the circular orbit of the unpushed particle
+    tangential = pushed_central_force("tangential").simulate(p, start, (0, 8), t_eval=times)
+    r, w = tangential.q[0], tangential.qdot[1]
+    p_phi = p["m"] * r**2 * w
+    torque = p["F0"] * r
+    impulse = np.concatenate([[0], np.cumsum((torque[1:] + torque[:-1]) / 2 * np.diff(times))])
+    assert p_phi[-1] - p_phi[0] > 0.3  # the push winds the orbit up
+    assert np.allclose(p_phi - p_phi[0], impulse, atol=1e-5)
+    radial = pushed_central_force("radial").simulate(p, start, (0, 8), t_eval=times)
+    p_phi = p["m"] * radial.q[0] ** 2 * radial.qdot[1]
+    assert np.ptp(radial.q[0]) > 0.05  # the orbit is no longer a circle …
+    assert np.allclose(p_phi, p_phi[0], rtol=0, atol=1e-9)  # … but p_φ stays
 
 
 def test_initial_state_forms():

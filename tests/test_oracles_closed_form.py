@@ -2,8 +2,16 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 import sympy as sp
+from oracles import by_name, numeric_accelerations, random_state
+from systems import (
+    double_pendulum_on_driven_support,
+    particle_in_turning_plane,
+    pushed_central_force,
+    turning_angle,
+)
 
 from lagrange_lib import (
     Particle,
@@ -17,6 +25,8 @@ from lagrange_lib import (
     t,
 )
 from lagrange_lib import catalogue as cat
+
+RNG = np.random.default_rng(11)
 
 
 def _even_sine_power(e) -> bool:
@@ -191,6 +201,83 @@ def test_driven_support_pendulum_is_newton_in_the_moving_frame():
     assert "h" not in s.conserved_quantities
 
 
+def test_particle_in_a_turning_plane_is_newton_with_coriolis_centrifugal_and_euler_forces():
+    # Seen from axes turning at the rate ω = θ̇ about their normal, Newton's law gains
+    # −2m ω×v (Coriolis), −m ω×(ω×r) (centrifugal) and −m ω̇×r (Euler); with ω along the
+    # normal, ω×(a, b) = ω (−b, a). The springs pull with −(k_x x, k_y y).
+    s = particle_in_turning_plane()
+    x, y = s.coordinates
+    p = params(s)
+    m, kx, ky = p["m"], p["k_x"], p["k_y"]
+    w = turning_angle().diff(t)
+    dw = w.diff(t)
+    newton_x = (-kx * x + 2 * m * w * d(y) + m * w**2 * x + m * dw * y) / m
+    newton_y = (-ky * y - 2 * m * w * d(x) + m * w**2 * y - m * dw * x) / m
+    acc = s.accelerations
+    assert zero(acc[d(x, 2)] - newton_x), f"ẍ = {acc[d(x, 2)]}, Newton {newton_x}"
+    assert zero(acc[d(y, 2)] - newton_y), f"ÿ = {acc[d(y, 2)]}, Newton {newton_y}"
+    assert "h" not in s.conserved_quantities  # the turning rate changes: ∂L/∂t ≠ 0
+
+
+def test_uniformly_turning_plane_conserves_the_jacobi_integral_not_the_energy():
+    # At a constant rate Ω, L has no t: h = T₂ − T₀ + U = ½m v_B² − ½mΩ²(x² + y²) + U
+    # is conserved, while E_c + U (measured in the fixed frame) is not.
+    s = particle_in_turning_plane(uniform=True)
+    x, y = s.coordinates
+    p = params(s)
+    m, W = p["m"], p["Omega"]
+    h = m / 2 * (d(x) ** 2 + d(y) ** 2) - m * W**2 / 2 * (x**2 + y**2) + s.potential
+    assert set(s.conserved_quantities) == {"h"}
+    assert zero(s.conserved_quantities["h"] - h)
+    T2, T1, T0 = s.kinetic_energy_parts
+    assert zero(T1 - m * W * (x * d(y) - y * d(x)))
+    assert zero(T0 - m * W**2 / 2 * (x**2 + y**2))
+    dh = h.diff(t).subs(s.accelerations)
+    assert zero(dh)
+    # E_c + U does change: the turning springs work on the particle, at the rate
+    # Ω (k_x − k_y) x y when it is at rest in the plane (at x = y = 1 here).
+    kx, ky = p["k_x"], p["k_y"]
+    dE = (s.kinetic_energy + s.potential).diff(t).subs(s.accelerations)
+    assert zero(dE.subs({d(x): 0, d(y): 0}).subs({x: 1, y: 1}) - W * (kx - ky))
+
+
+def test_double_pendulum_on_a_driven_support_is_newton_in_the_supports_frame():
+    # In the frame of the support, which translates with acceleration S̈ = −ν² S, each mass
+    # feels its weight, the rod tensions T1, T2 and the inertial force −m S̈. The masses'
+    # accelerations relative to the support, written out: with e = (sin φ, cos φ) and
+    # n = (cos φ, −sin φ), ρ̈1 = l1 (φ̈1 n1 − φ̇1² e1), ρ̈2 = ρ̈1 + l2 (φ̈2 n2 − φ̇2² e2).
+    s = double_pendulum_on_driven_support()
+    p = params(s)
+    m1, m2, l1, l2, g = (p[k] for k in ("m1", "m2", "l1", "l2", "g"))
+    a, b, nu = p["a"], p["b"], p["nu"]
+    f1, f2, w1, w2, acc1, acc2, T1, T2, tau = sp.symbols("f1 f2 w1 w2 acc1 acc2 T1 T2 tau")
+    e1, e2 = sp.Matrix([sp.sin(f1), sp.cos(f1)]), sp.Matrix([sp.sin(f2), sp.cos(f2)])
+    n1, n2 = sp.Matrix([sp.cos(f1), -sp.sin(f1)]), sp.Matrix([sp.cos(f2), -sp.sin(f2)])
+    rho1 = l1 * (acc1 * n1 - w1**2 * e1)
+    rho2 = rho1 + l2 * (acc2 * n2 - w2**2 * e2)
+    S_ddot = -(nu**2) * sp.Matrix([a * sp.cos(nu * tau), b * sp.sin(nu * tau)])
+    down = sp.Matrix([0, g])
+    newton = [
+        *(m1 * rho1 - (-T1 * e1 + T2 * e2 + m1 * down - m1 * S_ddot)),
+        *(m2 * rho2 - (-T2 * e2 + m2 * down - m2 * S_ddot)),
+    ]
+    A, rhs = sp.linear_eq_to_matrix(newton, [acc1, acc2, T1, T2])
+    values = {"m1": 1.2, "m2": 0.7, "l1": 0.9, "l2": 1.3, "g": 9.81, "a": 0.3, "b": 0.2, "nu": 2.5}
+    M, F = s.equations_of_motion()
+    for _ in range(5):
+        q, v = random_state(RNG, 2)
+        time = RNG.uniform(0, 10)
+        ours = numeric_accelerations(M, F, s.coordinates, by_name(values, s.parameters), q, v, time)
+        at = {f1: q[0], f2: q[1], w1: v[0], w2: v[1], tau: time}
+        at |= {p[k]: val for k, val in values.items()}
+        solution = np.linalg.solve(
+            np.array(A.subs(at), dtype=float), np.array(rhs.subs(at), dtype=float).ravel()
+        )
+        assert np.allclose(ours, solution[:2], rtol=1e-10, atol=1e-10), (
+            f"q̈ = {ours}, Newton {solution[:2]}"
+        )
+
+
 # --- closed forms: central force, two-body, hoop ---------------------------------------------
 
 
@@ -204,6 +291,30 @@ def test_central_force_in_polar_coordinates():
     assert zero(ephi - (m * r**2 * d(phi, 2) + 2 * m * r * d(r) * d(phi)))
     assert s.cyclic_coordinates == (phi,)
     assert zero(s.conserved_quantities["p_phi"] - m * r**2 * d(phi))
+
+
+def test_a_tangential_push_takes_p_phi_out_of_the_conserved_quantities():
+    free = pushed_central_force(None)
+    r, phi = free.coordinates
+    p = params(free)
+    m, k = p["m"], p["k"]
+    assert free.cyclic_coordinates == (phi,)
+    cq = free.conserved_quantities
+    assert set(cq) == {"p_phi", "h"}
+    assert zero(cq["p_phi"] - m * r**2 * d(phi))
+    assert zero(cq["h"] - (m / 2 * (d(r) ** 2 + r**2 * d(phi) ** 2) - k / r))
+    # F0 along e_φ: a torque F0 r on φ, which is still absent from L (so still cyclic) …
+    pushed = pushed_central_force("tangential")
+    F0 = params(pushed)["F0"]
+    assert zero(pushed.generalized_forces[0]) and zero(pushed.generalized_forces[1] - F0 * r)
+    assert pushed.cyclic_coordinates == (phi,)
+    # … but whose momentum now changes, dp_φ/dt = F0 r; and the push does work, so no h.
+    assert pushed.conserved_quantities == {}
+    # F0 along e_r: no torque, so p_φ is conserved; the push works on r, so h is not.
+    radial = pushed_central_force("radial")
+    assert zero(radial.generalized_forces[0] - F0) and zero(radial.generalized_forces[1])
+    assert set(radial.conserved_quantities) == {"p_phi"}
+    assert zero(radial.conserved_quantities["p_phi"] - m * r**2 * d(phi))
 
 
 def test_two_body_reduced_mass_and_cyclic_coordinates():
