@@ -89,9 +89,10 @@ check: $(STAMP)
 	$(BIN)/python -m pytest lagrange_lib tests -m "not slow" -n $(JOBS)
 
 # The whole suite. The site is built (or found up to date) first and shared by the tests that
-# need it; the tests then run on every processor, each file's tests in one worker.
+# need it; the tests then run on every processor, each file's tests in one worker (a notebook
+# is one file: nbval runs its cells in order, in one kernel; see addopts in pyproject.toml).
 test: $(STAMP) browser book
-	$(BIN)/python -m pytest -n $(JOBS) --dist loadfile \
+	$(BIN)/python -m pytest -n $(JOBS) \
 	  --cov=lagrange_lib --cov-report=term:skip-covered --cov-fail-under=90
 
 lint: $(STAMP)

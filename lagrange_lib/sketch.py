@@ -54,9 +54,14 @@ Point: TypeAlias = int | tuple | sp.MatrixBase
 class Pen(Protocol):
     """What a renderer offers a primitive: lines, circles and markers in the view's plane."""
 
-    def line(self, style: str, points: np.ndarray) -> None: ...
-    def circle(self, style: str, centre: np.ndarray, radius: float) -> None: ...
-    def marker(self, style: str, point: np.ndarray) -> None: ...
+    def line(self, style: str, points: np.ndarray) -> None:
+        """A polyline through the points (an array (k, 2)), in the named style."""
+
+    def circle(self, style: str, centre: np.ndarray, radius: float) -> None:
+        """A circle about centre."""
+
+    def marker(self, style: str, point: np.ndarray) -> None:
+        """A marker at the point."""
 
 
 def spring_path(a, b, coils: int = 8, width: float = 0.06) -> np.ndarray:

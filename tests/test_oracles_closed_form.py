@@ -2,17 +2,23 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 import sympy as sp
+from oracles import by_name, numeric_accelerations, random_state
+from systems import (
+    double_pendulum_on_driven_support,
+    particle_in_turning_plane,
+    pushed_central_force,
+    turning_angle,
+)
 
 from lagrange_lib import (
     Particle,
     System,
     coordinates,
     cylindrical,
-    energy_function,
     generalized_forces,
-    lagrange_equations,
     metric_tensor,
     polar,
     spherical,
@@ -20,12 +26,28 @@ from lagrange_lib import (
 )
 from lagrange_lib import catalogue as cat
 
+RNG = np.random.default_rng(11)
+
+
+def _even_sine_power(e) -> bool:
+    return isinstance(e, sp.Pow) and isinstance(e.base, sp.sin) and e.exp.is_even and e.exp > 0
+
 
 def zero(expr) -> bool:
-    """Zero after simplification; a matrix is zero when every entry is."""
+    """Zero after simplification; a matrix is zero when every entry is.
+
+    The quick way first: expanded, with sin²ᵏu written as (1 − cos²u)ᵏ, most of these
+    differences cancel term by term; sympy's simplify decides the others.
+    """
     if isinstance(expr, sp.MatrixBase):
         return all(zero(e) for e in expr)
-    return sp.simplify(sp.expand(expr)) == 0
+    e = sp.expand(expr)
+    if e == 0:
+        return True
+    e = sp.expand(
+        e.replace(_even_sine_power, lambda a: (1 - sp.cos(a.base.args[0]) ** 2) ** (a.exp // 2))
+    )
+    return e == 0 or sp.simplify(e) == 0
 
 
 def params(system):
@@ -179,6 +201,83 @@ def test_driven_support_pendulum_is_newton_in_the_moving_frame():
     assert "h" not in s.conserved_quantities
 
 
+def test_particle_in_a_turning_plane_is_newton_with_coriolis_centrifugal_and_euler_forces():
+    # Seen from axes turning at the rate ω = θ̇ about their normal, Newton's law gains
+    # −2m ω×v (Coriolis), −m ω×(ω×r) (centrifugal) and −m ω̇×r (Euler); with ω along the
+    # normal, ω×(a, b) = ω (−b, a). The springs pull with −(k_x x, k_y y).
+    s = particle_in_turning_plane()
+    x, y = s.coordinates
+    p = params(s)
+    m, kx, ky = p["m"], p["k_x"], p["k_y"]
+    w = turning_angle().diff(t)
+    dw = w.diff(t)
+    newton_x = (-kx * x + 2 * m * w * d(y) + m * w**2 * x + m * dw * y) / m
+    newton_y = (-ky * y - 2 * m * w * d(x) + m * w**2 * y - m * dw * x) / m
+    acc = s.accelerations
+    assert zero(acc[d(x, 2)] - newton_x), f"ẍ = {acc[d(x, 2)]}, Newton {newton_x}"
+    assert zero(acc[d(y, 2)] - newton_y), f"ÿ = {acc[d(y, 2)]}, Newton {newton_y}"
+    assert "h" not in s.conserved_quantities  # the turning rate changes: ∂L/∂t ≠ 0
+
+
+def test_uniformly_turning_plane_conserves_the_jacobi_integral_not_the_energy():
+    # At a constant rate Ω, L has no t: h = T₂ − T₀ + U = ½m v_B² − ½mΩ²(x² + y²) + U
+    # is conserved, while E_c + U (measured in the fixed frame) is not.
+    s = particle_in_turning_plane(uniform=True)
+    x, y = s.coordinates
+    p = params(s)
+    m, W = p["m"], p["Omega"]
+    h = m / 2 * (d(x) ** 2 + d(y) ** 2) - m * W**2 / 2 * (x**2 + y**2) + s.potential
+    assert set(s.conserved_quantities) == {"h"}
+    assert zero(s.conserved_quantities["h"] - h)
+    T2, T1, T0 = s.kinetic_energy_parts
+    assert zero(T1 - m * W * (x * d(y) - y * d(x)))
+    assert zero(T0 - m * W**2 / 2 * (x**2 + y**2))
+    dh = h.diff(t).subs(s.accelerations)
+    assert zero(dh)
+    # E_c + U does change: the turning springs work on the particle, at the rate
+    # Ω (k_x − k_y) x y when it is at rest in the plane (at x = y = 1 here).
+    kx, ky = p["k_x"], p["k_y"]
+    dE = (s.kinetic_energy + s.potential).diff(t).subs(s.accelerations)
+    assert zero(dE.subs({d(x): 0, d(y): 0}).subs({x: 1, y: 1}) - W * (kx - ky))
+
+
+def test_double_pendulum_on_a_driven_support_is_newton_in_the_supports_frame():
+    # In the frame of the support, which translates with acceleration S̈ = −ν² S, each mass
+    # feels its weight, the rod tensions T1, T2 and the inertial force −m S̈. The masses'
+    # accelerations relative to the support, written out: with e = (sin φ, cos φ) and
+    # n = (cos φ, −sin φ), ρ̈1 = l1 (φ̈1 n1 − φ̇1² e1), ρ̈2 = ρ̈1 + l2 (φ̈2 n2 − φ̇2² e2).
+    s = double_pendulum_on_driven_support()
+    p = params(s)
+    m1, m2, l1, l2, g = (p[k] for k in ("m1", "m2", "l1", "l2", "g"))
+    a, b, nu = p["a"], p["b"], p["nu"]
+    f1, f2, w1, w2, acc1, acc2, T1, T2, tau = sp.symbols("f1 f2 w1 w2 acc1 acc2 T1 T2 tau")
+    e1, e2 = sp.Matrix([sp.sin(f1), sp.cos(f1)]), sp.Matrix([sp.sin(f2), sp.cos(f2)])
+    n1, n2 = sp.Matrix([sp.cos(f1), -sp.sin(f1)]), sp.Matrix([sp.cos(f2), -sp.sin(f2)])
+    rho1 = l1 * (acc1 * n1 - w1**2 * e1)
+    rho2 = rho1 + l2 * (acc2 * n2 - w2**2 * e2)
+    S_ddot = -(nu**2) * sp.Matrix([a * sp.cos(nu * tau), b * sp.sin(nu * tau)])
+    down = sp.Matrix([0, g])
+    newton = [
+        *(m1 * rho1 - (-T1 * e1 + T2 * e2 + m1 * down - m1 * S_ddot)),
+        *(m2 * rho2 - (-T2 * e2 + m2 * down - m2 * S_ddot)),
+    ]
+    A, rhs = sp.linear_eq_to_matrix(newton, [acc1, acc2, T1, T2])
+    values = {"m1": 1.2, "m2": 0.7, "l1": 0.9, "l2": 1.3, "g": 9.81, "a": 0.3, "b": 0.2, "nu": 2.5}
+    M, F = s.equations_of_motion
+    for _ in range(5):
+        q, v = random_state(RNG, 2)
+        time = RNG.uniform(0, 10)
+        ours = numeric_accelerations(M, F, s.coordinates, by_name(values, s.parameters), q, v, time)
+        at = {f1: q[0], f2: q[1], w1: v[0], w2: v[1], tau: time}
+        at |= {p[k]: val for k, val in values.items()}
+        solution = np.linalg.solve(
+            np.array(A.subs(at), dtype=float), np.array(rhs.subs(at), dtype=float).ravel()
+        )
+        assert np.allclose(ours, solution[:2], rtol=1e-10, atol=1e-10), (
+            f"q̈ = {ours}, Newton {solution[:2]}"
+        )
+
+
 # --- closed forms: central force, two-body, hoop ---------------------------------------------
 
 
@@ -192,6 +291,30 @@ def test_central_force_in_polar_coordinates():
     assert zero(ephi - (m * r**2 * d(phi, 2) + 2 * m * r * d(r) * d(phi)))
     assert s.cyclic_coordinates == (phi,)
     assert zero(s.conserved_quantities["p_phi"] - m * r**2 * d(phi))
+
+
+def test_a_tangential_push_takes_p_phi_out_of_the_conserved_quantities():
+    free = pushed_central_force(None)
+    r, phi = free.coordinates
+    p = params(free)
+    m, k = p["m"], p["k"]
+    assert free.cyclic_coordinates == (phi,)
+    cq = free.conserved_quantities
+    assert set(cq) == {"p_phi", "h"}
+    assert zero(cq["p_phi"] - m * r**2 * d(phi))
+    assert zero(cq["h"] - (m / 2 * (d(r) ** 2 + r**2 * d(phi) ** 2) - k / r))
+    # F0 along e_φ: a torque F0 r on φ, which is still absent from L (so still cyclic) …
+    pushed = pushed_central_force("tangential")
+    F0 = params(pushed)["F0"]
+    assert zero(pushed.generalized_forces[0]) and zero(pushed.generalized_forces[1] - F0 * r)
+    assert pushed.cyclic_coordinates == (phi,)
+    # … but whose momentum now changes, dp_φ/dt = F0 r; and the push does work, so no h.
+    assert pushed.conserved_quantities == {}
+    # F0 along e_r: no torque, so p_φ is conserved; the push works on r, so h is not.
+    radial = pushed_central_force("radial")
+    assert zero(radial.generalized_forces[0] - F0) and zero(radial.generalized_forces[1])
+    assert set(radial.conserved_quantities) == {"p_phi"}
+    assert zero(radial.conserved_quantities["p_phi"] - m * r**2 * d(phi))
 
 
 def test_two_body_reduced_mass_and_cyclic_coordinates():
@@ -235,8 +358,13 @@ def test_bead_on_rotating_hoop_jacobi_integral_is_not_the_energy():
 def test_driven_support_has_a_velocity_linear_part_and_dh_dt_is_minus_dl_dt():
     s = cat.driven_support_pendulum()
     (phi,) = s.coordinates
+    p = params(s)
+    m, l, a, w = p["m"], p["l"], p["a"], p["omega"]
+    # ṙ = (−a ω sin ωt + l cos φ φ̇, −l sin φ φ̇) for the pivot at x = a cos ωt:
     T2, T1, T0 = s.kinetic_energy_parts
-    assert T1 != 0 and T0 != 0
+    assert zero(T2 - m * l**2 * d(phi) ** 2 / 2)
+    assert zero(T1 + m * a * w * l * sp.sin(w * t) * sp.cos(phi) * d(phi))
+    assert zero(T0 - m * a**2 * w**2 * sp.sin(w * t) ** 2 / 2)
     dh = s.energy_function.diff(t).subs(d(phi, 2), s.accelerations[d(phi, 2)])
     # ∂L/∂t at fixed q, q̇:
     v, q = sp.symbols("v q")
@@ -266,35 +394,67 @@ CATALOGUE = [
 
 @pytest.mark.parametrize("make", CATALOGUE, ids=lambda f: f.__name__)
 def test_definitions_hold_on_every_catalogue_system(make):
+    # Everything again from the positions r_i(q, t) with sympy alone: ṙ_i by sympy's d/dt
+    # (the chain rule on coordinates that are functions of t), E_c = ½ Σ m ṙ², L = E_c − U,
+    # Φ_α = Σ F_i · ∂r_i/∂q_α, and the residuals d/dt ∂L/∂q̇ − ∂L/∂q − Φ by sympy's diff.
     s = make()
-    # T from the velocities, directly: ½ Σ m ṙ².
-    T = sum(m * (v.T * v)[0] for m, v in zip(s.masses, s.velocities, strict=True)) / 2
-    assert zero(s.kinetic_energy - T)
-    # The mass matrix is the Hessian of T in the velocities.
     qd = [d(c) for c in s.coordinates]
-    hessian = sp.Matrix([[s.kinetic_energy.diff(a).diff(b) for b in qd] for a in qd])
+    velocities = [r.diff(t) for r in s.positions]
+    T = sum(m * (v.T * v)[0] for m, v in zip(s.masses, velocities, strict=True)) / 2
+    L = T - s.potential
+    forces = s.forces or [sp.zeros(s.dimension, 1)] * len(s.particles)
+    Phi = [
+        sum((F.T * r.diff(c))[0] for F, r in zip(forces, s.positions, strict=True))
+        for c in s.coordinates
+    ]
+    assert zero(s.kinetic_energy - T)
+    assert zero(s.lagrangian - L)
+    assert all(zero(ours - theirs) for ours, theirs in zip(s.generalized_forces, Phi, strict=True))
+    # M is the Hessian of E_c in the velocities; E_c splits into T₂ + T₁ + T₀ by degree.
+    hessian = sp.Matrix([[T.diff(a).diff(b) for b in qd] for a in qd])
     assert zero(s.metric - hessian)
-    # Residuals equal the generic operator with the generalized forces.
-    generic = lagrange_equations(s.lagrangian, s.coordinates, s.generalized_forces)
-    for ours, theirs in zip(s.equations, generic, strict=True):
-        assert zero(sp.expand_trig(ours - theirs))
-    # h by its definition Σ p q̇ − L; equal to E_c + U when scleronomic.
-    assert zero(s.energy_function - energy_function(s.lagrangian, s.coordinates))
-    if s.is_scleronomic:
-        assert zero(s.energy_function - (s.kinetic_energy + s.potential))
-    # p = ∂L/∂q̇.
+    at_rest = {v: 0 for v in qd}
+    T2 = (sp.Matrix(qd).T * hessian * sp.Matrix(qd))[0] / 2
+    T0 = T.subs(at_rest)
+    parts = s.kinetic_energy_parts
+    assert zero(parts[0] - T2) and zero(parts[1] - (T - T2 - T0)) and zero(parts[2] - T0)
+    for ours, c, v, phi in zip(s.equations, s.coordinates, qd, Phi, strict=True):
+        assert zero(sp.expand_trig(ours - (L.diff(v).diff(t) - L.diff(c) - phi)))
+    # p = ∂L/∂q̇ and h = Σ p q̇ − L of the Lagrangian built here; h = E_c + U when scleronomic.
     for p, v in zip(s.momenta, qd, strict=True):
-        assert zero(p - s.lagrangian.diff(v))
+        assert zero(p - L.diff(v))
+    h = sum(L.diff(v) * v for v in qd) - L
+    assert zero(s.energy_function - h)
+    if s.is_scleronomic:
+        assert zero(h - (T + s.potential))
 
 
-def test_conserved_quantities_of_the_spherical_pendulum_and_the_cone():
+def test_conserved_quantities_of_the_spherical_pendulum_the_cone_and_a_damped_pendulum():
     s = cat.spherical_pendulum()
     th, ph = s.coordinates
     p = params(s)
     assert s.cyclic_coordinates == (ph,)
-    assert zero(s.conserved_quantities["p_phi"] - p["m"] * p["l"] ** 2 * sp.sin(th) ** 2 * d(ph))
+    cq = s.conserved_quantities
+    assert set(cq) == {"p_phi", "h"}
+    assert zero(cq["p_phi"] - p["m"] * p["l"] ** 2 * sp.sin(th) ** 2 * d(ph))
+    # On the cone z = ρ cot α: p_φ = m ρ² φ̇ (the angular momentum about the axis, m (x ẏ − y ẋ))
+    # and h = ½ m (ρ̇²/sin²α + ρ² φ̇²) + m g ρ cot α.
+    cone = cat.particle_on_cone()
+    rho, phi = cone.coordinates
+    p = params(cone)
+    m, g, alpha = p["m"], p["g"], p["alpha"]
+    assert cone.cyclic_coordinates == (phi,)
+    cq = cone.conserved_quantities
+    assert set(cq) == {"p_phi", "h"}
+    x, y = rho * sp.cos(phi), rho * sp.sin(phi)
+    assert zero(cq["p_phi"] - m * (x * d(y) - y * d(x)))
+    h = m / 2 * (d(rho) ** 2 / sp.sin(alpha) ** 2 + rho**2 * d(phi) ** 2) + m * g * rho / sp.tan(
+        alpha
+    )
+    assert zero(cq["h"] - h)
+    # Drag does work and φ appears in L: nothing is conserved.
     damped = cat.damped_pendulum()
-    assert damped.conserved_quantities == {}
+    assert damped.cyclic_coordinates == () and damped.conserved_quantities == {}
 
 
 # --- exact solutions make the residuals vanish -----------------------------------------------
