@@ -15,7 +15,7 @@ JB_FLAGS := --builder html --all -W -n --keep-going
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 EXECUTE := $(BIN)/python book/_ext/execute.py
 
-.PHONY: help venv book student check test lint format serve clean lock browser
+.PHONY: help venv book student check test mutants lint format serve clean lock browser
 
 help:
 	@echo "make book     build the course website into _build/html (executes every notebook)"
@@ -24,6 +24,7 @@ help:
 	@echo "make test     the whole suite: library, nbval over every notebook, the site in a browser"
 	@echo "              (installs Debian's chromium for the browser tests if it is missing)"
 	@echo "make serve    preview _build/html on http://$(HOST):$(PORT)/"
+	@echo "make mutants  the mutation score of the core modules (by hand: an hour or more)"
 	@echo "make lint     ruff and mypy over the library, tests, benchmarks, book/_ext and notebooks"
 	@echo "make format   ruff format the Python files"
 	@echo "make lock     re-resolve requirements.lock after editing pyproject.toml"
@@ -95,6 +96,14 @@ test: $(STAMP) browser book
 	$(BIN)/python -m pytest -n $(JOBS) \
 	  --cov=lagrange_lib --cov-report=term:skip-covered --cov-fail-under=90
 
+# The mutation score of the core modules ([tool.mutmut] in pyproject.toml) against the fast
+# library tests. Run by hand, like the benchmarks: it takes an hour or more on two cores. The
+# report (made, killed, survived, equivalent, per module) lands in _build/mutants/report.md.
+mutants: $(STAMP)
+	rm -rf mutants
+	$(BIN)/mutmut run --max-children $(JOBS)
+	$(BIN)/python benchmarks/mutation_score.py
+
 lint: $(STAMP)
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
@@ -117,4 +126,4 @@ $(VENV):
 	$(PYTHON) -m venv $(VENV)
 
 clean:
-	rm -rf _build
+	rm -rf _build mutants
