@@ -34,6 +34,7 @@ __all__ = [
     "plot_energy",
     "animate",
     "animation_html",
+    "AnimationDisplay",
     "AnimationTooLarge",
 ]
 
@@ -384,3 +385,57 @@ def animation_html(anim, max_bytes: int = 2_000_000) -> str:
             f"{min(max_bytes, limit) / 1e6:.2f} MB; use fewer frames, a smaller figure or dpi."
         )
     return html
+
+
+class AnimationDisplay:
+    """An animation for every output: the player on the website, one still frame in print.
+
+    Its mime bundle holds the HTML player of :func:`animation_html` (``text/html``, which
+    the website and JupyterLab show) and a PNG of one frame (``image/png``, which the PDF
+    takes, since LaTeX cannot play HTML), with a line under it saying where the motion
+    plays. ``frame`` picks the still (by default the last, where the trace shows the whole
+    path); ``dpi`` is the still's resolution, for print.
+
+    >>> from lagrange_lib import catalogue
+    >>> pendulum = catalogue.simple_pendulum()
+    >>> run = pendulum.simulate({"m": 1, "l": 1, "g": 9.81}, [0.5, 0], (0, 1))
+    >>> shown = AnimationDisplay(animate(run, pendulum, frames=4))
+    >>> sorted(shown._repr_mimebundle_())
+    ['image/png', 'text/html', 'text/plain']
+    """
+
+    note = "A still frame of an animation that moves on the website and in the notebook."
+
+    def __init__(self, anim, *, frame: int = -1, dpi: int = 150, max_bytes: int = 2_000_000):
+        if not isinstance(anim, mpl_animation.FuncAnimation):
+            raise LagrangeError(
+                f"AnimationDisplay shows an animation made by animate(), got {type(anim).__name__}."
+            )
+        frames = getattr(anim, "_lagrange_frames", None)
+        if frames is None:
+            raise LagrangeError("AnimationDisplay shows an animation made by animate().")
+        if not isinstance(frame, int) or not -frames <= frame < frames:
+            raise LagrangeError(
+                f"frame {frame!r} is not one of the animation's {frames} frames "
+                f"(use 0 to {frames - 1}, or a negative index from the end)."
+            )
+        self.frames = frames
+        self.frame = frame % frames
+        self.html = animation_html(anim, max_bytes=max_bytes)
+        self.png = self._still(anim, dpi)
+
+    def _still(self, anim, dpi: int) -> bytes:
+        import io
+
+        fig = anim._fig
+        anim._func(self.frame)  # FuncAnimation's own frame function draws that frame
+        with book_style():
+            line = fig.text(0.5, 0.005, self.note, ha="center", va="bottom", fontsize=7)
+            buffer = io.BytesIO()
+            fig.savefig(buffer, format="png", dpi=dpi, bbox_inches="tight", pad_inches=0.06)
+            line.remove()
+        return buffer.getvalue()
+
+    def _repr_mimebundle_(self, include=None, exclude=None):
+        plain = f"<animation: {self.frames} frames; still frame {self.frame}>"
+        return {"text/html": self.html, "image/png": self.png, "text/plain": plain}
