@@ -15,11 +15,14 @@ JB_FLAGS := --builder html --all -W -n --keep-going
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 EXECUTE := $(BIN)/python book/_ext/execute.py
 
-.PHONY: help venv book student check test mutants lint format serve clean lock browser
+.PHONY: help venv book student pdf kit publish tex check test mutants lint format serve clean lock browser
 
 help:
 	@echo "make book     build the course website into _build/html (executes every notebook)"
 	@echo "make student  build the student edition (no solutions) into _build/student/_build/html"
+	@echo "make pdf      the book, the student edition and the answer key as PDFs in _build/pdf"
+	@echo "make kit      the student notebooks to run at home: _build/kit/lagrangian-formalism-notebooks.zip"
+	@echo "make publish  both sites with the PDFs and the kit on their landing pages"
 	@echo "make check    the library tests and doctests only (no site, notebooks or browser)"
 	@echo "make test     the whole suite: library, nbval over every notebook, the site in a browser"
 	@echo "              (installs Debian's chromium for the browser tests if it is missing)"
@@ -53,27 +56,62 @@ book: $(STAMP)
 	@echo "Open _build/html/index.html"
 
 # The student edition: the same pages with every solution removed (sphinx-exercise's
-# hide_solutions), built from a copy of _config.yml that shares the execution cache.
-define STUDENT_CONFIG
-import pathlib, yaml
-config = yaml.safe_load(open("_config.yml"))
-config["title"] += " (student edition)"
-config["sphinx"]["config"]["hide_solutions"] = True
-config["execute"]["cache"] = str(pathlib.Path("_build/.jupyter_cache").resolve())
-# Paths that Jupyter Book reads relative to the configuration file.
-config["sphinx"]["local_extensions"] = {
-    name: str(pathlib.Path(path).resolve())
-    for name, path in config["sphinx"]["local_extensions"].items()
-}
-pathlib.Path("_build").mkdir(exist_ok=True)
-yaml.safe_dump(config, open("_build/student_config.yml", "w"), sort_keys=False)
-endef
-export STUDENT_CONFIG
+# hide_solutions), built from a copy of _config.yml that shares the execution cache
+# (book/_ext/editions.py writes it). Its .ipynb downloads have no solutions either. Like the
+# full site it carries the hash of its sources and is not built again while they match.
+EDITIONS := $(BIN)/python book/_ext/editions.py
+STUDENT_HTML := _build/student/_build/html
+STUDENT_FLAGS := student $(JB_FLAGS)
 
 student: $(STAMP)
-	$(BIN)/python -c "$$STUDENT_CONFIG"
-	$(BIN)/jupyter-book build . --config _build/student_config.yml --path-output _build/student $(JB_FLAGS)
-	@echo "Open _build/student/_build/html/index.html"
+	@if [ "$$($(EXECUTE) --source-hash --flags '$(STUDENT_FLAGS)')" = "$$(cat $(STUDENT_HTML)/.source-hash 2>/dev/null)" ]; then \
+	  echo "$(STUDENT_HTML) is up to date with its sources"; \
+	else \
+	  rm -f $(STUDENT_HTML)/.source-hash; \
+	  $(EXECUTE) --jobs $(JOBS) && \
+	  $(EDITIONS) config student && \
+	  $(BIN)/jupyter-book build . --config _build/student_config.yml --path-output _build/student $(JB_FLAGS) && \
+	  $(EXECUTE) --stamp $(STUDENT_HTML) --flags '$(STUDENT_FLAGS)'; \
+	fi
+	@echo "Open $(STUDENT_HTML)/index.html"
+
+# The three PDFs (the whole book, the student edition, the answer key) through Jupyter Book's
+# LaTeX builder and XeLaTeX, each in its own folder under _build/print (so that no build
+# shares its doctrees with a site's), then copied into _build/pdf. All three read the
+# execution cache; the answer key takes equation numbers from the whole book's LaTeX.
+PDF_FLAGS := --builder pdflatex --all -W -n --keep-going
+PRINT_BUILD = $(EDITIONS) config $(1) && \
+  $(BIN)/jupyter-book build . --config _build/$(1)_config.yml --path-output _build/print/$(1) $(PDF_FLAGS)
+
+pdf: $(STAMP) tex
+	$(EXECUTE) --jobs $(JOBS)
+	$(call PRINT_BUILD,book)
+	$(call PRINT_BUILD,student)
+	$(call PRINT_BUILD,solutions)
+	$(EDITIONS) pdfs
+	$(EDITIONS) downloads
+
+# The take-home kit: the student notebooks, the library's wheel, pinned requirements, README.
+kit: $(STAMP)
+	$(EDITIONS) kit
+	$(EDITIONS) downloads
+
+# Everything an instructor publishes: both sites, with the PDFs and the kit on their landing
+# pages. The student site ($(STUDENT_HTML)) is the one to give to students.
+publish: book student pdf kit
+	$(EDITIONS) downloads --all
+
+# XeLaTeX and the fonts and packages the book needs (the smallest set of Debian's texlive
+# that typesets it), latexmk, and poppler-utils (pdftotext, pdftoppm) for the PDF tests.
+TEX_PACKAGES := texlive-xetex texlive-latex-recommended texlive-latex-extra texlive-fonts-recommended fonts-freefont-otf latexmk poppler-utils
+tex:
+	@dpkg -s $(TEX_PACKAGES) >/dev/null 2>&1 || { \
+	  if [ "$$(id -u)" = 0 ]; then \
+	    echo "Installing Debian's texlive (XeLaTeX) for the PDFs"; \
+	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $(TEX_PACKAGES) >/dev/null; \
+	  else \
+	    echo "The PDFs need Debian's texlive: sudo apt-get install --no-install-recommends $(TEX_PACKAGES)"; exit 1; \
+	  fi; }
 
 # The site and JupyterLab tests drive Debian's chromium; install it when it is missing.
 browser:
@@ -92,7 +130,7 @@ check: $(STAMP)
 # The whole suite. The site is built (or found up to date) first and shared by the tests that
 # need it; the tests then run on every processor, each file's tests in one worker (a notebook
 # is one file: nbval runs its cells in order, in one kernel; see addopts in pyproject.toml).
-test: $(STAMP) browser book
+test: $(STAMP) browser tex book
 	$(BIN)/python -m pytest -n $(JOBS) \
 	  --cov=lagrange_lib --cov-report=term:skip-covered --cov-fail-under=90
 

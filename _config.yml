@@ -68,6 +68,7 @@ repository:
 sphinx:
   local_extensions:
     site_fixes: book/_ext
+    editions: book/_ext
   extra_extensions:
     - sphinx_exercise
     - sphinx_proof
@@ -104,6 +105,28 @@ sphinx:
     html_context:
       default_mode: auto
     mathjax_path: mathjax/tex-svg-full.js
+    # The PDFs (make pdf): the index by makeindex (xindy is not in the TeX set); unicode-math's
+    # \varphi spelled as the letter in PDF bookmarks; ✔ and ✘ (the self-checks' verdicts) from
+    # the regular FreeSerif, whose bold face lacks ✘.
+    latex_use_xindy: false
+    # No domain indices in print (the API page is the module index; sphinx-proof labels its
+    # theorems with the document name None, so its index would point nowhere).
+    latex_domain_indices: false
+    latex_elements:
+      preamble: |
+        \pdfstringdefDisableCommands{\def\varphi{φ}}
+        \usepackage{newunicodechar}
+        \newfontfamily\verdictfont{FreeSerif}[BoldFont=FreeSerif]
+        \newunicodechar{✔}{{\verdictfont\symbol{"2714}}}
+        \newunicodechar{✘}{{\verdictfont\symbol{"2718}}}
     # Widgets run live in JupyterLab; the static site shows figures and animations instead
     # and loads no widget JavaScript from other hosts.
     nb_ipywidgets_js: {}
+
+latex:
+  # make pdf: the whole book through Sphinx's LaTeX writer, typeset by XeLaTeX (Unicode
+  # text such as φ, ∂ and ≤ in the FreeFont faces).
+  latex_engine: xelatex
+  use_jupyterbook_latex: true
+  latex_documents:
+    targetname: lagrangian-formalism.tex
