@@ -68,6 +68,20 @@ def built_site() -> Path:
     return html
 
 
+@pytest.fixture(scope="session")
+def student_site(built_site) -> Path:
+    """`make student` (the site without solutions), after the full build so that it reuses
+    the execution cache."""
+    result = subprocess.run(
+        ["make", "student"], cwd=ROOT, capture_output=True, text=True, timeout=1800
+    )
+    if result.returncode != 0:
+        pytest.fail("make student failed:\n" + result.stdout[-4000:] + result.stderr[-3000:])
+    html = ROOT / "_build" / "student" / "_build" / "html"
+    assert (html / "index.html").is_file()
+    return html
+
+
 @pytest.fixture
 def generate_calls(monkeypatch) -> list:
     """Counts code generations of System models: one entry per call of numerics.generate."""

@@ -2,27 +2,12 @@
 
 from __future__ import annotations
 
-import subprocess
-
 import pytest
 from bs4 import BeautifulSoup
 
-from conftest import ROOT
 from test_book_structure import toc_files
 
 pytestmark = pytest.mark.slow
-
-
-@pytest.fixture(scope="module")
-def student_site(built_site):
-    """`make student`, after the full build so that it reuses the execution cache."""
-    result = subprocess.run(
-        ["make", "student"], cwd=ROOT, capture_output=True, text=True, timeout=1800
-    )
-    assert result.returncode == 0, result.stdout[-4000:] + result.stderr[-3000:]
-    html = ROOT / "_build" / "student" / "_build" / "html"
-    assert (html / "index.html").is_file()
-    return html
 
 
 def blocks(page, kind):
