@@ -68,18 +68,51 @@ def built_site() -> Path:
     return html
 
 
+def make(target: str, lock: str, timeout: float = 1800) -> subprocess.CompletedProcess:
+    """`make <target>` under an exclusive lock: test workers running at once build it once."""
+    with _exclusive(ROOT / "_build" / f".{lock}.lock"):
+        return subprocess.run(
+            ["make", "--no-print-directory", target],
+            cwd=ROOT,
+            capture_output=True,
+            text=True,
+            timeout=timeout,
+        )
+
+
 @pytest.fixture(scope="session")
 def student_site(built_site) -> Path:
-    """`make student` (the site without solutions), after the full build so that it reuses
-    the execution cache."""
-    result = subprocess.run(
-        ["make", "student"], cwd=ROOT, capture_output=True, text=True, timeout=1800
-    )
+    """The student edition (`make student`), after the full site so that it reuses the cache.
+
+    Like `make book`, `make student` stamps its site and does nothing while the stamp matches.
+    """
+    result = make("student", "student")
     if result.returncode != 0:
         pytest.fail("make student failed:\n" + result.stdout[-4000:] + result.stderr[-3000:])
     html = ROOT / "_build" / "student" / "_build" / "html"
-    assert (html / "index.html").is_file()
+    assert (html / "index.html").is_file() and (html / ".source-hash").is_file()
     return html
+
+
+def editions_module():
+    """book/_ext/editions.py, the module that makes the editions (not a package: loaded by path)."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("editions", BOOK / "_ext" / "editions.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.fixture(scope="session")
+def kit(built_site, student_site) -> Path:
+    """`make kit`: _build/kit/lagrangian-formalism-notebooks.zip (and it is on both sites)."""
+    result = make("kit", "kit")
+    if result.returncode != 0:
+        pytest.fail("make kit failed:\n" + result.stdout[-4000:] + result.stderr[-3000:])
+    path = ROOT / "_build" / "kit" / "lagrangian-formalism-notebooks.zip"
+    print(f"\nkit: {path.stat().st_size / 1e6:.2f} MB")
+    return path
 
 
 @pytest.fixture

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import importlib.util
 import io
 
 import matplotlib as mpl
@@ -14,13 +13,11 @@ from lagrange_lib import LagrangeError
 from lagrange_lib import catalogue as cat
 from lagrange_lib.plotting import AnimationDisplay, animate
 
-from conftest import ROOT
+from conftest import ROOT, editions_module
 
 mpl.use("Agg")
 
-_spec = importlib.util.spec_from_file_location("editions", ROOT / "book" / "_ext" / "editions.py")
-editions = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(editions)
+editions = editions_module()
 
 
 def md(text):

@@ -8,20 +8,17 @@ an empty folder, installed by its own README's commands, and nbval runs every no
 
 from __future__ import annotations
 
-import importlib.util
-import json
 import re
 import shutil
 import subprocess
 import time
 import unicodedata
-import zipfile
 from pathlib import Path
 
 import pytest
 from bs4 import BeautifulSoup
 
-from conftest import BIN, ROOT
+from conftest import ROOT, editions_module, make
 from test_book_structure import toc_files
 
 pytestmark = pytest.mark.slow
@@ -30,31 +27,21 @@ PDF = ROOT / "_build" / "pdf"
 SHOTS = ROOT / "_build" / "screenshots" / "pdf"
 NAME = "lagrangian-formalism"
 EDITIONS = {"full": f"{NAME}.pdf", "student": f"{NAME}-student.pdf", "key": f"{NAME}-solutions.pdf"}
+PRINT = ROOT / "_build" / "print"
 LATEX_LOGS = {
-    "full": ROOT / "_build" / "latex" / f"{NAME}.log",
-    "student": ROOT / "_build" / "student" / "_build" / "latex" / f"{NAME}-student.log",
-    "key": ROOT / "_build" / "solutions" / "_build" / "latex" / f"{NAME}-solutions.log",
+    "full": PRINT / "book" / "_build" / "latex" / f"{NAME}.log",
+    "student": PRINT / "student" / "_build" / "latex" / f"{NAME}-student.log",
+    "key": PRINT / "solutions" / "_build" / "latex" / f"{NAME}-solutions.log",
 }
 KIT = ROOT / "_build" / "kit" / f"{NAME}-notebooks.zip"
 
 
-def _editions_module():
-    spec = importlib.util.spec_from_file_location(
-        "editions", ROOT / "book" / "_ext" / "editions.py"
-    )
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+editions = editions_module()
 
 
-editions = _editions_module()
-
-
-def make(target: str) -> float:
+def timed_make(target: str, lock: str) -> float:
     start = time.perf_counter()
-    result = subprocess.run(
-        ["make", target], cwd=ROOT, capture_output=True, text=True, timeout=1800
-    )
+    result = make(target, lock)
     assert result.returncode == 0, (
         f"make {target}:\n{result.stdout[-5000:]}\n{result.stderr[-3000:]}"
     )
@@ -64,16 +51,9 @@ def make(target: str) -> float:
 @pytest.fixture(scope="module")
 def pdfs(built_site, student_site) -> dict[str, Path]:
     """`make pdf` after both sites, so that it reuses the cache and places the downloads."""
-    seconds = make("pdf")
+    seconds = timed_make("pdf", "pdf")
     print(f"\nmake pdf (three PDFs, execution cache warm): {seconds:.0f} s")
     return {edition: PDF / name for edition, name in EDITIONS.items()}
-
-
-@pytest.fixture(scope="module")
-def kit(built_site, student_site) -> Path:
-    seconds = make("kit")
-    print(f"\nmake kit: {seconds:.1f} s, {KIT.stat().st_size / 1e6:.2f} MB")
-    return KIT
 
 
 # --- reading PDFs and pages -----------------------------------------------------------
@@ -305,110 +285,12 @@ def test_a_few_pages_of_each_pdf_are_rendered_for_a_person(pdfs):
                     "-singlefile",
                     str(pdf),
                     str(prefix),
-                ],  # fmt: skip
+                ],
                 check=True,
             )
             png = prefix.with_suffix(".png")
             assert png.is_file() and png.stat().st_size > 5000, png
     print(f"\nrendered: {sorted(p.name for p in SHOTS.glob('*.png'))}")
-
-
-# --- the take-home kit ----------------------------------------------------------------------
-
-
-def solution_code(site: Path) -> set[str]:
-    """The code of every solution on the full site (what sphinx-exercise calls a solution)."""
-    found = set()
-    for _, page in html_pages(site):
-        for div in blocks(page, "solution"):
-            for pre in div.select("div.cell_input pre"):
-                code = pre.get_text().strip()
-                if code:
-                    found.add(code)
-    return found
-
-
-def test_kit_holds_every_student_notebook_and_no_solution(built_site, kit):
-    code = solution_code(built_site)
-    assert len(code) >= 10, "the full site shows too few solution cells to compare against"
-    with zipfile.ZipFile(kit) as archive:
-        names = archive.namelist()
-        top = f"{NAME}-notebooks/"
-        assert {f"{top}README.md", f"{top}requirements.txt"} <= set(names)
-        assert any(
-            re.fullmatch(re.escape(top) + r"lagrange_lib-[\d.]+-py3-none-any\.whl", n)
-            for n in names
-        )
-        notebooks = sorted(n for n in names if n.endswith(".ipynb"))
-        expected = [f"{top}notebooks/{path}" for path in editions.toc_notebooks()]
-        assert notebooks == sorted(expected)
-        for name in notebooks:
-            cells = json.loads(archive.read(name))["cells"]
-            sources = ["".join(c["source"]) for c in cells]
-            assert not any("{solution" in s for s in sources), f"{name}: a solution directive"
-            leaked = [s for s in sources if s.strip() and s.strip() in code]
-            assert not leaked, f"{name}: solution code {leaked[0][:80]!r}"
-            assert all(not c.get("outputs") for c in cells if c["cell_type"] == "code"), name
-
-
-def test_kit_processesfrom_its_own_readme_in_a_fresh_environment(kit, tmp_path):
-    """Unpacked in an empty folder and installed by its README; nbval runs every notebook."""
-    start = time.perf_counter()
-    with zipfile.ZipFile(kit) as archive:
-        archive.extractall(tmp_path)
-    folder = tmp_path / f"{NAME}-notebooks"
-    readme = (folder / "README.md").read_text()
-    commands = re.search(r"```sh\n(.*?)```", readme, re.S).group(1).strip().splitlines()
-    assert len(commands) == 2 and "venv" in commands[0] and "jupyter lab" in commands[1]
-    install = subprocess.run(
-        ["bash", "-c", commands[0]], cwd=folder, capture_output=True, text=True, timeout=1200
-    )
-    assert install.returncode == 0, install.stdout[-3000:] + install.stderr[-3000:]
-    python = folder / ".venv" / "bin" / "python"
-    where = subprocess.run(
-        [str(python), "-c", "import lagrange_lib; print(lagrange_lib.__file__)"],
-        cwd=tmp_path, capture_output=True, text=True, check=True,
-    )  # fmt: skip
-    assert str(folder / ".venv") in where.stdout, "lagrange_lib must come from the kit's wheel"
-    assert (folder / ".venv" / "bin" / "jupyter-lab").is_file()
-    installed = time.perf_counter() - start
-    # The test runner, at the project's pinned versions, beside the kit's own packages.
-    pins = {
-        name: re.search(rf"^{name}==(\S+)", (ROOT / "requirements.lock").read_text(), re.M)[1]
-        for name in ("pytest", "nbval")
-    }
-    subprocess.run(
-        [
-            str(BIN / "uv"),
-            "pip",
-            "install",
-            "--quiet",
-            "--python",
-            str(python),
-            *(f"{n}=={v}" for n, v in pins.items()),
-        ],  # fmt: skip
-        check=True,
-    )
-    # nbval over every notebook, in two halves side by side (the machine has two cores).
-    notebooks = sorted(str(p.relative_to(folder)) for p in folder.glob("notebooks/**/*.ipynb"))
-    halves, processes = [notebooks[0::2], notebooks[1::2]], []
-    for k, half in enumerate(halves):
-        command = [str(python), "-m", "pytest", "--nbval-lax", "-p", "no:cacheprovider", "-q"]
-        command += [f"--junitxml={tmp_path / f'nbval-{k}.xml'}", *half]
-        processes.append(subprocess.Popen(command, cwd=folder, stdout=subprocess.PIPE, text=True))
-    outputs = [run.communicate(timeout=1800)[0] for run in processes]
-    for run, output in zip(processes, outputs, strict=True):
-        assert run.returncode == 0, output[-6000:]
-    ran = set()
-    for k in range(2):
-        ran |= set(re.findall(r'classname="([^"]+)"', (tmp_path / f"nbval-{k}.xml").read_text()))
-    expected = {f"notebooks/{path}".replace("/", ".") for path in editions.toc_notebooks()}
-    assert expected <= ran, sorted(expected - ran)
-    assert len(notebooks) == len(expected)
-    print(
-        f"\nkit: unpacked and installed in {installed:.0f} s; nbval ran its {len(expected)} "
-        f"notebooks in {time.perf_counter() - start - installed:.0f} s"
-    )
 
 
 # --- the downloads ----------------------------------------------------------------------------
@@ -435,24 +317,3 @@ def test_landing_pages_offer_their_downloads(built_site, student_site, pdfs, kit
             assert target.read_bytes()[:4] in (b"%PDF", b"PK\x03\x04"), name
             source = PDF / name if name.endswith(".pdf") else KIT
             assert target.read_bytes() == source.read_bytes(), f"{name}: an old copy"
-
-
-def test_student_site_notebook_downloads_have_no_solutions(built_site, student_site):
-    code = solution_code(built_site)
-    checked = 0
-    for entry in toc_files():
-        source = ROOT / f"{entry}.ipynb"
-        if not source.is_file():
-            continue
-        page = soup(student_site / f"{entry}.html")
-        link = page.find("a", href=re.compile(r"_sources/.*\.ipynb$"))
-        assert link, f"{entry}: no .ipynb download on the student site"
-        download = (student_site / entry).parent / link["href"]
-        cells = json.loads(download.read_text())["cells"]
-        sources = ["".join(c["source"]) for c in cells]
-        assert not any("{solution" in s for s in sources), f"{entry}: a solution directive"
-        assert not [s for s in sources if s.strip() and s.strip() in code], entry
-        full = json.loads((built_site / "_sources" / f"{entry}.ipynb").read_text())
-        if any("{solution" in "".join(c["source"]) for c in full["cells"]):
-            checked += 1
-    assert checked >= 10
