@@ -263,37 +263,34 @@ def test_answer_key_has_each_exercise_with_its_solution_and_nothing_else(built_s
     assert solutions >= 20 and len(other) > 1000
 
 
+#: The pages a person looks at: the title page and the first page that shows each of these.
+LOOK_AT = {
+    "full": ["Exercise 1.6.1", "Solution to Exercise", "AnimationDisplay(", "explorer.snapshot()"],
+    "student": ["Exercise 1.6.1", "AnimationDisplay(", "explorer.snapshot()"],
+    "key": ["Solution to Exercise", "AnimationDisplay("],
+}
+
+
+def first_page_with(pdf: Path, needle: str) -> int:
+    for number in range(1, page_count(pdf) + 1):
+        if needle in pdftotext(pdf, number, number):
+            return number
+    raise AssertionError(f"{pdf.name}: no page shows {needle!r}")
+
+
 def test_a_few_pages_of_each_pdf_are_rendered_for_a_person(pdfs):
     if SHOTS.exists():
         shutil.rmtree(SHOTS)
     SHOTS.mkdir(parents=True)
     for edition, pdf in pdfs.items():
-        pages = page_count(pdf)
-        chosen = sorted({1, 2, 3, pages // 3, pages // 2, pages - 1} & set(range(1, pages + 1)))
-        for number in chosen:
+        chosen = {1} | {first_page_with(pdf, needle) for needle in LOOK_AT[edition]}
+        for number in sorted(chosen):
             prefix = SHOTS / f"{edition}-p{number:03d}"
-            subprocess.run(
-                [
-                    "pdftoppm",
-                    "-png",
-                    "-r",
-                    "70",
-                    "-f",
-                    str(number),
-                    "-l",
-                    str(number),
-                    "-singlefile",
-                    str(pdf),
-                    str(prefix),
-                ],
-                check=True,
-            )
+            page = ["-png", "-r", "70", "-f", str(number), "-l", str(number), "-singlefile"]
+            subprocess.run(["pdftoppm", *page, str(pdf), str(prefix)], check=True)
             png = prefix.with_suffix(".png")
-            assert png.is_file() and png.stat().st_size > 5000, png
+            assert png.is_file() and png.stat().st_size > 5000, f"{png.name} is blank"
     print(f"\nrendered: {sorted(p.name for p in SHOTS.glob('*.png'))}")
-
-
-# --- the downloads ----------------------------------------------------------------------------
 
 
 def download_links(site: Path) -> dict[str, Path]:
