@@ -78,17 +78,25 @@ student: $(STAMP)
 # The three PDFs (the whole book, the student edition, the answer key) through Jupyter Book's
 # LaTeX builder and XeLaTeX, each in its own folder under _build/print (so that no build
 # shares its doctrees with a site's), then copied into _build/pdf. All three read the
-# execution cache; the answer key takes equation numbers from the whole book's LaTeX.
+# execution cache; the answer key takes equation numbers from the whole book's LaTeX. Like
+# the sites, _build/pdf carries the hash of its sources and is not built again while it matches.
 PDF_FLAGS := --builder pdflatex --all -W -n --keep-going
+PRINT_FLAGS := print $(PDF_FLAGS)
 PRINT_BUILD = $(EDITIONS) config $(1) && \
   $(BIN)/jupyter-book build . --config _build/$(1)_config.yml --path-output _build/print/$(1) $(PDF_FLAGS)
 
 pdf: $(STAMP) tex
-	$(EXECUTE) --jobs $(JOBS)
-	$(call PRINT_BUILD,book)
-	$(call PRINT_BUILD,student)
-	$(call PRINT_BUILD,solutions)
-	$(EDITIONS) pdfs
+	@if [ "$$($(EXECUTE) --source-hash --flags '$(PRINT_FLAGS)')" = "$$(cat _build/pdf/.source-hash 2>/dev/null)" ]; then \
+	  echo "_build/pdf is up to date with its sources"; \
+	else \
+	  rm -f _build/pdf/.source-hash; \
+	  $(EXECUTE) --jobs $(JOBS) && \
+	  $(call PRINT_BUILD,book) && \
+	  $(call PRINT_BUILD,student) && \
+	  $(call PRINT_BUILD,solutions) && \
+	  $(EDITIONS) pdfs && \
+	  $(EXECUTE) --stamp _build/pdf --flags '$(PRINT_FLAGS)'; \
+	fi
 	$(EDITIONS) downloads
 
 # The take-home kit: the student notebooks, the library's wheel, pinned requirements, README.

@@ -6,7 +6,8 @@ Run by hand from the project root with the project's environment (after `make ve
 
 The project's tracked files are copied to a temporary folder that shares the project's
 .venv, so the real _build is left alone. The first `make pdf` finds no execution cache and
-runs every notebook; the second finds them all cached and only reads and typesets the three
+runs every notebook; a second finds the stamp of its sources and does nothing; a third, with
+the stamp removed, finds every notebook cached and only reads and typesets the three
 editions. Prints the wall times side by side, the page count of each PDF and the kit's size.
 """
 
@@ -48,6 +49,8 @@ def main() -> None:
             shutil.copy2(ROOT / name, project / name)
         (project / ".venv").symlink_to(ROOT / ".venv")
         cold = make(project, "pdf")
+        unchanged = make(project, "pdf")  # the stamp matches: nothing to build
+        (project / "_build" / "pdf" / ".source-hash").unlink()
         warm = make(project, "pdf")
         kit = make(project, "kit")
         pdfs = sorted((project / "_build" / "pdf").glob("*.pdf"))
@@ -57,6 +60,7 @@ def main() -> None:
     print(f"{'step':<44}{'seconds':>10}")
     print(f"{'make pdf, cold (executes every notebook)':<44}{cold:>10.1f}")
     print(f"{'make pdf, execution cache warm':<44}{warm:>10.1f}")
+    print(f"{'make pdf, nothing changed (stamp matches)':<44}{unchanged:>10.1f}")
     print(f"{'make kit':<44}{kit:>10.1f}")
     print()
     print(f"{'file':<44}{'pages':>10}{'MB':>10}")
