@@ -91,3 +91,20 @@ def test_notebook_runs_on_the_python3_kernel_and_uses_the_library(path: Path):
     code = "\n".join("".join(c["source"]) for c in nb["cells"] if c["cell_type"] == "code")
     assert "lagrange_lib" in code, f"{path.name} does not call lagrange_lib"
     assert "assert " in code, f"{path.name} checks nothing: a page verifies what it states"
+
+
+@pytest.mark.parametrize("path", notebooks(), ids=lambda p: str(p.relative_to(ROOT)))
+def test_every_solution_in_a_notebook_is_gated(path: Path):
+    """A notebook's solutions are gated (solution-start ... solution-end).
+
+    Never the one-block ``{solution}``: the code cells that compute a solution then sit inside
+    its box (folded on the site, removed in the student edition) instead of standing below it
+    with their results.
+    """
+    for k, cell in enumerate(json.loads(path.read_text())["cells"]):
+        if cell["cell_type"] == "markdown":
+            source = "".join(cell["source"])
+            assert "```{solution}" not in source, (
+                f"{path.name}, cell {k}: an ungated {{solution}}; write it as "
+                "```{solution-start} <label> ... ```{solution-end} around its text and code cells"
+            )
