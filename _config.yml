@@ -12,6 +12,7 @@ exclude_patterns:
   - README.md
   - "book/_static/**"
   - "book/_ext/**"
+  - "book/_templates/**"
   - .ci
   - .pytest_cache
   - .ruff_cache
@@ -70,6 +71,7 @@ sphinx:
     site_fixes: book/_ext
     editions: book/_ext
     numbering: book/_ext
+    page_weight: book/_ext
   extra_extensions:
     - sphinx_exercise
     - sphinx_proof
@@ -102,10 +104,23 @@ sphinx:
     nitpicky: true
     # MathJax is vendored (book/_static/mathjax): the site loads nothing from other hosts.
     html_static_path: ["book/_static"]
+    # book/_templates/layout.html: the theme's page without its Font Awesome script.
+    templates_path: ["book/_templates"]
     html_css_files: ["custom.css"]
     html_context:
       default_mode: auto
-    mathjax_path: mathjax/tex-svg-full.js
+    # Only the MathJax components the book uses, not a combined bundle: the loader, TeX input with
+    # the AMS environments (other TeX packages load on first use), HTML-CSS output with its web
+    # fonts, and the hidden MathML that screen readers read.
+    mathjax_path: mathjax/startup.js
+    mathjax3_config:
+      loader:
+        load: [input/tex-base, "[tex]/ams", "[tex]/noundefined", "[tex]/require",
+               "[tex]/autoload", output/chtml, a11y/assistive-mml]
+      tex:
+        packages: {"[+]": [ams, noundefined, require, autoload]}
+      options:
+        processHtmlClass: "tex2jax_process|mathjax_process|math|output_area"
     # The PDFs (make pdf): the index by makeindex (xindy is not in the TeX set); unicode-math's
     # \varphi spelled as the letter in PDF bookmarks; ✔ and ✘ (the self-checks' verdicts) from
     # the regular FreeSerif, whose bold face lacks ✘.

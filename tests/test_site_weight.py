@@ -1,0 +1,113 @@
+"""What each page of the site weighs: every byte the browser loads for it, uncompressed.
+
+Each page is opened in headless chromium and the bodies of all its responses are summed (the
+HTML, style sheets, scripts, fonts, images; the test server sends them uncompressed), after
+MathJax has typeset the page and the network is idle. Goals: a page of the book at most 1.5 MB
+in all, an interactive page (animations, explorers' recorded figures) at most 2.5 MB. The table
+of every page's weight is printed and written to _build/screenshots/page-weights.md.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from browser import browser, serve
+
+from conftest import ROOT
+from test_book_structure import toc_files
+
+pytestmark = pytest.mark.slow
+
+MB = 1e6
+GOAL = {"book/interactive/": 2.5 * MB}
+DEFAULT_GOAL = 1.5 * MB
+
+
+def goal(entry: str) -> float:
+    return next((g for prefix, g in GOAL.items() if entry.startswith(prefix)), DEFAULT_GOAL)
+
+
+def weigh(b, base: str, path: str) -> dict:
+    """Bytes loaded by one page, by kind (html, script, style, font, image, other)."""
+    page = b.new_page(viewport={"width": 1280, "height": 800})
+    responses = []
+    page.on("response", lambda response: responses.append(response))
+    page.goto(f"{base}/{path}", wait_until="load")
+    page.wait_for_function(
+        "() => !window.MathJax || (MathJax.startup && MathJax.startup.promise)", timeout=30_000
+    )
+    page.evaluate("async () => { if (window.MathJax) await MathJax.startup.promise; }")
+    page.wait_for_load_state("networkidle")
+    kinds: dict = {}
+    for response in responses:
+        if response.status >= 300 or response.url.startswith("data:"):
+            continue
+        kind = {
+            "document": "html",
+            "script": "script",
+            "stylesheet": "style",
+            "font": "font",
+            "image": "image",
+        }.get(response.request.resource_type, "other")
+        kinds[kind] = kinds.get(kind, 0) + len(response.body())
+    page.close()
+    return kinds
+
+
+def test_every_page_is_within_its_weight(built_site):
+    rows, heavy = [], []
+    with serve(built_site) as base, browser() as b:
+        for entry in toc_files():
+            kinds = weigh(b, base, f"{entry}.html")
+            total = sum(kinds.values())
+            rows.append((entry, total, kinds))
+            if total > goal(entry):
+                heavy.append(f"{entry}: {total / MB:.2f} MB > {goal(entry) / MB:.1f} MB {kinds}")
+    columns = ["html", "script", "style", "font", "image", "other"]
+    table = ["| page | total MB | " + " | ".join(columns) + " (kB) |"]
+    table.append("|---|---:|" + "---:|" * len(columns))
+    for entry, total, kinds in sorted(rows, key=lambda r: -r[1]):
+        cells = " | ".join(f"{kinds.get(c, 0) / 1e3:.0f}" for c in columns)
+        table.append(f"| {entry} | {total / MB:.2f} | {cells} |")
+    report = "\n".join(table)
+    print("\n" + report)
+    (ROOT / "_build" / "screenshots").mkdir(parents=True, exist_ok=True)
+    (ROOT / "_build" / "screenshots" / "page-weights.md").write_text(report + "\n")
+    assert len(rows) == len(toc_files())
+    assert not heavy, "\n".join(heavy)
+
+
+def test_every_icon_on_the_site_is_drawn_by_the_trimmed_font(built_site):
+    """The pages load no fontawesome.js, and the trimmed web font draws every icon they name.
+
+    Each icon keeps its rule in the trimmed style sheet, with a code point that the trimmed solid
+    face holds (book/_ext/page_weight.py).
+    """
+    import re
+
+    import pydata_sphinx_theme
+    from fontTools.ttLib import TTFont
+
+    theme = Path(pydata_sphinx_theme.__file__).parent / "theme" / "pydata_sphinx_theme"
+    original = (theme / "static" / "styles" / "pydata-sphinx-theme.css").read_text()
+    trimmed = (built_site / "_static" / "styles" / "pydata-sphinx-theme.css").read_text()
+    font = built_site / "_static" / "vendor" / "fontawesome" / "webfonts"
+    cmap = TTFont(font / "fa-solid-900.subset.woff").getBestCmap()
+    rule = r'\.{}:before[^{{]*\{{content:"\\([0-9a-f]+)"\}}'
+    icons = set()
+    for entry in toc_files():
+        html = (built_site / f"{entry}.html").read_text()
+        assert "fontawesome.js" not in html, f"{entry} loads fontawesome.js"
+        icons |= set(re.findall(r"\bfa-[a-z0-9-]+", html))
+    drawn = 0
+    for icon in sorted(icons):
+        if not re.search(rule.format(icon), original):
+            continue  # a modifier such as fa-lg or fa-solid, not an icon
+        kept = re.search(rule.format(icon), trimmed)
+        assert kept, f"the trimmed style sheet lost the icon {icon}"
+        assert int(kept.group(1), 16) in cmap, f"the trimmed font lacks the glyph of {icon}"
+        drawn += 1
+    size = (font / "fa-solid-900.subset.woff").stat().st_size
+    print(f"\n{drawn} icons drawn by a {len(cmap)}-glyph font of {size} bytes")
+    assert drawn >= 10 and len(trimmed) < len(original) - 50_000
