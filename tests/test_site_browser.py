@@ -113,6 +113,10 @@ def test_every_internal_link_resolves(site):
         for href in re.findall(r'<a[^>]+href="([^"]+)"', source):
             if href.startswith(("http://", "https://", "mailto:", "javascript:")):
                 continue
+            if href.startswith("../downloads/"):
+                # The PDFs and the kit arrive with make pdf and make kit, after the site:
+                # test_print_editions checks these links once they are built.
+                continue
             target, fragment = urldefrag(href)
             file = (html / path).parent / target if target else html / path
             file = file.resolve()
