@@ -125,3 +125,47 @@ def test_one_search_box(site, size):
     page, _ = open_page(b, base, PAGES[0], size)
     assert visible_buttons(page, "form.bd-search, button.search-button__button") == 1
     page.close()
+
+
+SHOTS = [
+    "book/intro",
+    "book/coordinates",
+    "book/metric_tensor",
+    "book/constraints",
+    "book/applications/atwood",
+    "book/applications/exercises_cart",
+    "book/interactive/double_pendulum",
+    "book/interactive/hoop",
+    "book/errata",
+]
+
+
+@pytest.mark.parametrize("size", [PHONE, DESKTOP], ids=["phone", "desktop"])
+def test_screenshots_of_the_key_pages(site, size):
+    """Screenshots for a person to look at, in _build/screenshots/{phone,desktop}/.
+
+    Each key page in light and in dark mode, and the chapter list opened by ☰.
+    """
+    from conftest import ROOT
+
+    base, b = site
+    kind = "phone" if size == PHONE else "desktop"
+    folder = ROOT / "_build" / "screenshots" / kind
+    folder.mkdir(parents=True, exist_ok=True)
+    for entry in SHOTS:
+        for mode in ("light", "dark"):
+            page = b.new_page(viewport={"width": size[0], "height": size[1]})
+            page.add_init_script(f"localStorage.setItem('mode', '{mode}');")
+            page.goto(f"{base}/{entry}.html", wait_until="networkidle")
+            page.evaluate("async () => { if (window.MathJax) await MathJax.startup.promise; }")
+            assert page.evaluate("document.documentElement.dataset.theme") == mode
+            name = entry.replace("/", "_")
+            page.screenshot(path=str(folder / f"{name}-{mode}.png"), full_page=True)
+            page.close()
+    page, _ = open_page(b, base, "book/coordinates.html", size)
+    page.locator("button.primary-toggle").click()
+    page.wait_for_timeout(400)
+    page.screenshot(path=str(folder / "menu-open.png"))
+    page.close()
+    shots = sorted(folder.glob("*.png"))
+    assert len(shots) >= 2 * len(SHOTS) + 1 and all(p.stat().st_size > 10_000 for p in shots)
