@@ -94,7 +94,9 @@ def test_every_icon_on_the_site_is_drawn_by_the_trimmed_font(built_site):
     trimmed = (built_site / "_static" / "styles" / "pydata-sphinx-theme.css").read_text()
     font = built_site / "_static" / "vendor" / "fontawesome" / "webfonts"
     cmap = TTFont(font / "fa-solid-900.subset.woff").getBestCmap()
-    rule = r'\.{}:before[^{{]*\{{content:"\\([0-9a-f]+)"\}}'
+    # The theme writes a code point as an escape (\f0c9); the trimmed sheet, re-serialized,
+    # may hold the character itself.
+    rule = r'\.{}:before[^{{]*\{{content:"(\\[0-9a-f]+|[^"\\])"\}}'
     icons = set()
     for entry in toc_files():
         html = (built_site / f"{entry}.html").read_text()
@@ -106,8 +108,72 @@ def test_every_icon_on_the_site_is_drawn_by_the_trimmed_font(built_site):
             continue  # a modifier such as fa-lg or fa-solid, not an icon
         kept = re.search(rule.format(icon), trimmed)
         assert kept, f"the trimmed style sheet lost the icon {icon}"
-        assert int(kept.group(1), 16) in cmap, f"the trimmed font lacks the glyph of {icon}"
+        point = kept.group(1)
+        code = int(point[1:], 16) if point.startswith("\\") else ord(point)
+        assert code in cmap, f"the trimmed font lacks the glyph of {icon}"
         drawn += 1
     size = (font / "fa-solid-900.subset.woff").stat().st_size
     print(f"\n{drawn} icons drawn by a {len(cmap)}-glyph font of {size} bytes")
     assert drawn >= 10 and len(trimmed) < len(original) - 50_000
+
+
+STYLE_PROBE = """() => {
+  const props = ["display", "position", "float", "visibility", "color", "background-color",
+    "font-size", "font-weight", "font-family", "margin-top", "margin-left", "padding-top",
+    "padding-left", "border-top-width", "width", "height", "flex-direction", "opacity"];
+  return Array.from(document.querySelectorAll("body *")).map((el) => {
+    const style = getComputedStyle(el);
+    return props.map((p) => style.getPropertyValue(p)).join("|");
+  });
+}"""
+
+
+@pytest.mark.parametrize("size", [(1280, 800), (390, 844)], ids=["desktop", "phone"])
+def test_the_trimmed_style_sheet_styles_every_element_as_the_theme_does(built_site, size):
+    """The trimmed style sheet gives every element the style that the theme's own gives it.
+
+    The oracle is the theme's style sheet: each page is loaded twice, with the trimmed sheet and
+    with the theme's (only its icon rules trimmed), and every element's computed style (layout,
+    colour, type) must be the same, in light and dark mode.
+    """
+    import importlib.util
+
+    import pydata_sphinx_theme
+
+    spec = importlib.util.spec_from_file_location(
+        "page_weight", ROOT / "book" / "_ext" / "page_weight.py"
+    )
+    page_weight = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(page_weight)
+    theme = Path(pydata_sphinx_theme.__file__).parent / "theme" / "pydata_sphinx_theme"
+    original = (theme / "static" / "styles" / "pydata-sphinx-theme.css").read_text()
+    untrimmed, _ = page_weight.trim_style(original, page_weight.icons_used(built_site))
+    pages = ["book/coordinates", "book/applications/exercises_cart", "book/interactive/hoop"]
+    compared = 0
+    with serve(built_site) as base, browser() as b:
+        for entry in pages:
+            for mode in ("light", "dark"):
+                styles = []
+                for sheet in (None, untrimmed):
+                    page = b.new_page(viewport={"width": size[0], "height": size[1]})
+                    page.add_init_script(f"localStorage.setItem('mode', '{mode}');")
+                    if sheet is not None:
+
+                        def theirs_instead(route, request, css=sheet):
+                            route.fulfill(status=200, content_type="text/css", body=css)
+
+                        page.route("**/pydata-sphinx-theme.css*", theirs_instead)
+                    page.goto(f"{base}/{entry}.html", wait_until="networkidle")
+                    page.evaluate(
+                        "async () => { if (window.MathJax) await MathJax.startup.promise; }"
+                    )
+                    page.wait_for_timeout(300)
+                    styles.append(page.evaluate(STYLE_PROBE))
+                    page.close()
+                trimmed, theirs = styles
+                assert len(trimmed) == len(theirs), entry
+                differ = [k for k, (x, y) in enumerate(zip(trimmed, theirs, strict=True)) if x != y]
+                assert not differ, f"{entry} ({mode}): {len(differ)} elements styled otherwise"
+                compared += len(trimmed)
+    print(f"\n{compared} elements styled alike at {size[0]}x{size[1]}")
+    assert compared > 3000

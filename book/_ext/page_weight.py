@@ -9,6 +9,13 @@ icons used (the ``fa-*`` classes in the pages and in the scripts that add icons)
 their rules in the style sheet and writes the solid face trimmed to their glyphs
 (``fa-solid-900.subset.woff``, with fontTools), which the style sheet then loads instead.
 
+The theme's style sheet also holds the whole of Bootstrap (grid, utilities and components the
+theme does not use). Like the icons, it is trimmed to what the site can show: a rule stays when
+every class and id in one of its selectors is a word of the site's pages or scripts (a script
+may add a class: its name is a word of the script), or begins with the theme's or Bootstrap's
+own prefixes; rules without classes (elements, ``:root``, ``[data-theme]``), fonts and
+keyframes stay as they are.
+
 Jupyter Book also loads, on every page, sphinx-design's style sheet and script (55 kB) and
 sphinx-thebe's (the live-code button, off in ``launch_buttons``). A page that has no
 sphinx-design component (no ``sd-`` class in its body) does not load the first; no page loads
@@ -70,6 +77,73 @@ def trim_style(css: str, used: set[str]) -> tuple[str, set[int]]:
     return trimmed, points
 
 
+NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_-]*")
+SELECTOR_NAME = re.compile(r"[.#]((?:[A-Za-z0-9_-]|\\.)+)")
+KEEP_PREFIXES = ("bs-", "pst-", "bd-")
+
+
+def site_words(outdir: Path) -> set[str]:
+    """Every word of the site's pages and scripts: the class names a page can carry."""
+    words: set[str] = set()
+    for path in [*outdir.rglob("*.html"), *(outdir / "_static").rglob("*.js")]:
+        if "mathjax" not in path.parts:
+            words |= set(NAME.findall(path.read_text(errors="ignore")))
+    return words
+
+
+PSEUDO_ARGUMENT = re.compile(r":(?:not|has)\([^()]*\)")
+
+
+def _selector_used(selector: str, words: set[str]) -> bool:
+    """Whether every class and id that the selector needs is a word of the site.
+
+    Names inside ``:not(...)`` and ``:has(...)`` are not needed for a match: they go first.
+    """
+    while PSEUDO_ARGUMENT.search(selector):
+        selector = PSEUDO_ARGUMENT.sub("", selector)
+    names = [n.replace("\\", "") for n in SELECTOR_NAME.findall(selector)]
+    return all(n in words or n.startswith(KEEP_PREFIXES) for n in names)
+
+
+def _split_selectors(prelude: str) -> list[str]:
+    """A selector list split at its top-level commas (not those inside parentheses)."""
+    parts, depth, start = [], 0, 0
+    for k, char in enumerate(prelude):
+        depth += {"(": 1, ")": -1}.get(char, 0)
+        if char == "," and depth == 0:
+            parts.append(prelude[start:k].strip())
+            start = k + 1
+    parts.append(prelude[start:].strip())
+    return parts
+
+
+def _trim_rules(rules, words: set[str]) -> str:
+    import tinycss2
+
+    kept = []
+    for rule in rules:
+        if rule.type == "qualified-rule":
+            selectors = _split_selectors(tinycss2.serialize(rule.prelude))
+            used = [s for s in selectors if _selector_used(s, words)]
+            if used:
+                kept.append(",".join(used) + "{" + tinycss2.serialize(rule.content) + "}")
+        elif rule.type == "at-rule" and rule.lower_at_keyword == "media" and rule.content:
+            inner = _trim_rules(tinycss2.parse_rule_list(rule.content), words)
+            if inner:
+                kept.append("@media" + tinycss2.serialize(rule.prelude) + "{" + inner + "}")
+        elif rule.type == "at-rule":
+            kept.append(tinycss2.serialize([rule]))
+    return "".join(kept)
+
+
+def trim_unused_rules(css: str, words: set[str]) -> str:
+    """The style sheet without the rules that no page or script of the site can use."""
+    import tinycss2
+
+    rules = tinycss2.parse_stylesheet(css, skip_comments=True, skip_whitespace=True)
+    return _trim_rules(rules, words)
+
+
 def subset_font(source: Path, target: Path, points: set[int]) -> None:
     """Write the solid face with only the given code points, as WOFF."""
     from fontTools import subset
@@ -95,7 +169,7 @@ def trim_icons(app, exception) -> None:
     css, points = trim_style(style.read_text(), icons_used(outdir))
     if not points:
         raise ExtensionError("page_weight: no Font Awesome icon found on the site's pages")
-    style.write_text(css)
+    style.write_text(trim_unused_rules(css, site_words(outdir)))
     subset_font(outdir / FONTS / f"{SOLID}.ttf", outdir / FONTS / SUBSET, points)
 
 
