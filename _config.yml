@@ -69,6 +69,7 @@ sphinx:
   local_extensions:
     site_fixes: book/_ext
     editions: book/_ext
+    accessibility: book/_ext
   extra_extensions:
     - sphinx_exercise
     - sphinx_proof

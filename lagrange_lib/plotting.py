@@ -299,14 +299,18 @@ def animate(
     fps: int = 20,
     trace: bool = True,
     figsize=(3.6, 3.6),
-    dpi: int = 72,
+    dpi: int = 120,
     labels=None,
     title: str | None = None,
+    description: str | None = None,
 ):
     """A matplotlib animation of a trajectory, drawn with the system's sketch.
 
     The motion is resampled at ``frames`` evenly spaced times (the budget that keeps
-    an embedded animation small). Show it on a page with :func:`animation_html`.
+    an embedded animation small). Show it on a page with :func:`animation_html` (or
+    :class:`AnimationDisplay`). ``description`` is the sentence that says what the animation
+    shows, the frame's alt text for a reader who cannot see it; without one, a sentence is
+    made from the title.
     """
     if not isinstance(frames, int) or frames < 2:
         raise LagrangeError(f"an animation needs at least 2 frames, got {frames!r}.")
@@ -337,48 +341,214 @@ def animate(
         )
     plt.close(fig)
     anim._lagrange_frames = frames  # type: ignore[attr-defined]
+    anim._lagrange_title = title  # type: ignore[attr-defined]
+    anim._lagrange_description = description  # type: ignore[attr-defined]
+    anim._lagrange_span = (float(times[0]), float(times[-1]))  # type: ignore[attr-defined]
     return anim
 
 
-#: matplotlib's player loads Font Awesome 4 from a CDN for its button icons; the book's
-#: pages load nothing from other hosts, so the buttons carry plain symbols instead.
-_PLAYER_ICONS = {
-    "minus": "−",
-    "plus": "+",
-    "fast-backward": "⏮",
-    "step-backward": "⏪",
-    "play fa-flip-horizontal": "◀",
-    "pause": "⏸",
-    "play": "▶",
-    "step-forward": "⏩",
-    "fast-forward": "⏭",
-}
+#: The player's buttons, in order: (action, accessible name, SVG path on a 24x24 grid). The
+#: icons are drawn inline, so they show without any symbol font and load nothing from
+#: another host (matplotlib's own player takes Font Awesome 4 from a CDN).
+_PLAYER_BUTTONS = (
+    ("slower", "Decrease speed", "M5 11h14v2H5z"),
+    ("first", "First frame", "M4 5h2v14H4zM13 5v14L6.5 12zM20.5 5v14L14 12z"),
+    ("previous", "Previous frame", "M6 5h2v14H6zM18 5v14l-9-7z"),
+    ("reverse", "Play backwards", "M17 5v14L6 12z"),
+    ("pause", "Pause", "M6 5h4v14H6zM14 5h4v14h-4z"),
+    ("play", "Play", "M7 5v14l11-7z"),
+    ("next", "Next frame", "M16 5h2v14h-2zM6 5v14l9-7z"),
+    ("last", "Last frame", "M18 5h2v14h-2zM11 5v14l6.5-7zM3.5 5v14l6.5-7z"),
+    ("faster", "Increase speed", "M11 5h2v6h6v2h-6v6h-2v-6H5v-2h6z"),
+)
+
+#: The player's look: it fills the column up to a width where its text stays sharp, shrinks
+#: with a narrow column, and its controls wrap onto a second line on a phone.
+_PLAYER_CSS = """
+.lagrange-player { width: 100%; max-width: 36rem; margin: 0 auto 1rem; }
+.lagrange-player img { display: block; width: 100%; height: auto; background: #ffffff;
+  border-radius: 4px; }
+.lagrange-player .anim-controls { display: flex; flex-wrap: wrap; align-items: center;
+  justify-content: center; gap: 0.3rem; margin-top: 0.4rem; }
+.lagrange-player .anim-frame { display: flex; flex: 1 1 100%; align-items: center;
+  gap: 0.5rem; font-size: 0.9rem; }
+.lagrange-player .anim-frame input { flex: 1 1 auto; min-width: 0; }
+.lagrange-player .anim-controls button { display: inline-flex; align-items: center;
+  justify-content: center; width: 2.6rem; height: 2.6rem; padding: 0; margin: 0;
+  border: 1px solid #6b6b6b; border-radius: 4px; background: #ffffff; color: #1f1f1f;
+  cursor: pointer; }
+.lagrange-player .anim-controls button:hover { background: #e8eef7; }
+.lagrange-player .anim-controls button:focus-visible,
+.lagrange-player .anim-controls select:focus-visible,
+.lagrange-player .anim-frame input:focus-visible { outline: 2px solid #1a5fb4;
+  outline-offset: 2px; }
+.lagrange-player .anim-controls svg { width: 1.2rem; height: 1.2rem; fill: currentColor; }
+.lagrange-player .anim-mode { font-size: 0.9rem; margin-left: 0.3rem; }
+.lagrange-player .anim-mode select { font: inherit; color: #1f1f1f; background: #ffffff;
+  border: 1px solid #6b6b6b; border-radius: 4px; padding: 0.2rem; }
+"""
+
+_PLAYER_JS = """
+(function () {
+  var root = document.getElementById("%(id)s");
+  if (!root || root.dataset.ready) { return; }
+  root.dataset.ready = "1";
+  var frames = new Array(%(count)d);
+%(frames)s
+  var img = root.querySelector("img"), slider = root.querySelector("input[type=range]");
+  var shown = root.querySelector("output"), mode = root.querySelector("select");
+  var interval = %(interval)s, current = 0, direction = 0, timer = null;
+  function show(i) {
+    current = i;
+    img.src = frames[i];
+    slider.value = i;
+    var text = "frame " + (i + 1) + " of " + frames.length;
+    slider.setAttribute("aria-valuetext", text);
+    shown.textContent = text;
+  }
+  function pause() {
+    direction = 0;
+    if (timer) { clearInterval(timer); timer = null; }
+  }
+  function step() {
+    var next = current + direction;
+    if (next >= 0 && next < frames.length) { show(next); return; }
+    if (mode.value === "loop") { show(direction > 0 ? 0 : frames.length - 1); }
+    else if (mode.value === "reflect") { direction = -direction; show(current + direction); }
+    else { pause(); }
+  }
+  function run(d) {
+    pause();
+    direction = d;
+    timer = setInterval(step, interval);
+  }
+  function speed(factor) {
+    interval *= factor;
+    if (direction) { run(direction); }
+  }
+  var actions = {
+    slower: function () { speed(1 / 0.7); },
+    first: function () { pause(); show(0); },
+    previous: function () { pause(); show(Math.max(0, current - 1)); },
+    reverse: function () { run(-1); },
+    pause: pause,
+    play: function () { run(1); },
+    next: function () { pause(); show(Math.min(frames.length - 1, current + 1)); },
+    last: function () { pause(); show(frames.length - 1); },
+    faster: function () { speed(0.7); }
+  };
+  root.querySelectorAll("button[data-action]").forEach(function (button) {
+    button.addEventListener("click", function () { actions[button.dataset.action](); });
+  });
+  slider.addEventListener("input", function () { pause(); show(parseInt(slider.value, 10)); });
+  show(0);
+})();
+"""
+
+_FRAME = re.compile(r'frames\[(\d+)\] = "(data:image/[a-z]+;base64,[^"]*)"')
 
 
-def _offline(html: str) -> str:
-    html = re.sub(r"<link[^>]+font-awesome[^>]*>", "", html)
-    for icon, symbol in _PLAYER_ICONS.items():
-        html = html.replace(f'<i class="fa fa-{icon}"></i>', symbol)
-    return html
+def _palette_png(uri: str, colors: int = 32) -> str:
+    """A frame re-encoded as an indexed PNG.
+
+    A line drawing needs few colours: a quarter of the bytes of matplotlib's full-colour frame.
+    """
+    import base64
+    import io
+
+    from PIL import Image
+
+    data = uri.split(",", 1)[1]
+    image = Image.open(io.BytesIO(base64.b64decode(data))).convert("RGB")
+    indexed = image.quantize(
+        colors=colors, method=Image.Quantize.MEDIANCUT, dither=Image.Dither.NONE
+    )
+    buffer = io.BytesIO()
+    indexed.save(buffer, format="png", optimize=True)
+    return "data:image/png;base64," + base64.b64encode(buffer.getvalue()).decode("ascii")
+
+
+def _description(anim) -> str:
+    """The sentence that says what an animation shows (its alt text)."""
+    given = getattr(anim, "_lagrange_description", None)
+    if given:
+        return given
+    title = getattr(anim, "_lagrange_title", None)
+    span = getattr(anim, "_lagrange_span", None)
+    when = f" from t = {span[0]:.3g} to t = {span[1]:.3g}" if span else ""
+    what = f"the {_plain_title(title)}" if title else "the system"
+    return f"Animation of {what}: its sketch moving{when}, drawn from the system's own equations."
+
+
+def _plain_title(title: str) -> str:
+    """A title without its TeX markup, for a sentence read aloud."""
+    return re.sub(r"[$\\{}]", "", title).replace("_", "").strip()
 
 
 def animation_html(anim, max_bytes: int = 2_000_000) -> str:
-    """The animation as self-contained HTML/JavaScript (``to_jshtml``), within a byte budget.
+    """The animation as a self-contained HTML player, within a byte budget.
 
+    The frames are matplotlib's (``to_jshtml``, re-encoded as indexed PNG); the player is the
+    book's own: it fills the text column and shrinks with it, its buttons are inline SVG
+    icons with accessible names, its slider is labelled, and its frame carries the sentence
+    of :func:`animate`'s ``description`` (or one made from the title) as alt text.
     Raises :class:`AnimationTooLarge` rather than letting matplotlib drop frames silently
     when ``animation.embed_limit`` is reached, or when the page would exceed ``max_bytes``.
     """
+    import html as html_lib
+    import uuid
+
     limit = float(mpl.rcParams["animation.embed_limit"]) * 1024 * 1024
-    html = _offline(anim.to_jshtml(default_mode="loop"))
+    source = anim.to_jshtml(default_mode="loop")
+    frames = [
+        _palette_png(uri)
+        for _, uri in sorted(
+            ((int(i), uri) for i, uri in _FRAME.findall(source)), key=lambda item: item[0]
+        )
+    ]
     expected = getattr(anim, "_lagrange_frames", None)
-    if expected is not None:
-        found = len(re.findall(r"frames\[\d+\] = ", html))
-        if found < expected:
-            raise AnimationTooLarge(
-                f"matplotlib kept {found} of {expected} frames (animation.embed_limit = "
-                f"{mpl.rcParams['animation.embed_limit']} MB); use fewer frames or a smaller "
-                "figure."
-            )
+    if expected is not None and len(frames) < expected:
+        raise AnimationTooLarge(
+            f"matplotlib kept {len(frames)} of {expected} frames (animation.embed_limit = "
+            f"{mpl.rcParams['animation.embed_limit']} MB); use fewer frames or a smaller "
+            "figure."
+        )
+    if not frames:
+        raise AnimationTooLarge("matplotlib embedded no frame of the animation.")
+    ident = "lagrange-anim-" + uuid.uuid4().hex
+    alt = html_lib.escape(_description(anim), quote=True)
+    width, height = (round(v) for v in anim._fig.get_size_inches() * anim._fig.dpi)
+    buttons = "\n".join(
+        f'<button type="button" data-action="{action}" title="{name}" aria-label="{name}">'
+        f'<svg viewBox="0 0 24 24" aria-hidden="true" focusable="false"><path d="{path}"/>'
+        "</svg></button>"
+        for action, name, path in _PLAYER_BUTTONS
+    )
+    script = _PLAYER_JS % {
+        "id": ident,
+        "count": len(frames),
+        "frames": "\n".join(f'  frames[{i}] = "{uri}";' for i, uri in enumerate(frames)),
+        "interval": repr(float(anim._interval)),
+    }
+    html = (
+        f"<style>{_PLAYER_CSS}</style>\n"
+        f'<div class="animation lagrange-player" id="{ident}" role="group" '
+        f'aria-label="Animation player">\n'
+        f'<img id="_anim_img{ident[14:]}" src="{frames[0]}" alt="{alt}" '
+        f'width="{width}" height="{height}">\n'
+        '<div class="anim-controls">\n'
+        f'<div class="anim-frame"><label for="{ident}-slider">Frame</label>'
+        f'<input type="range" id="{ident}-slider" min="0" max="{len(frames) - 1}" step="1" '
+        f'value="0" aria-valuetext="frame 1 of {len(frames)}">'
+        f'<output for="{ident}-slider" aria-live="off">frame 1 of {len(frames)}</output></div>\n'
+        f"{buttons}\n"
+        f'<label class="anim-mode">At the end <select>'
+        '<option value="loop" selected>loop</option><option value="once">stop</option>'
+        '<option value="reflect">reverse</option></select></label>\n'
+        "</div>\n"
+        f"<script>{script}</script>\n"
+        "</div>\n"
+    )
     if len(html) > min(max_bytes, limit):
         raise AnimationTooLarge(
             f"the animation is {len(html) / 1e6:.2f} MB, over the budget of "

@@ -21,9 +21,9 @@ from pathlib import Path
 
 import pytest
 from browser import browser, serve
+from test_site_browser import all_pages, wait_for_mathjax
 
 from conftest import ROOT
-from test_site_browser import all_pages, wait_for_mathjax
 
 pytestmark = pytest.mark.slow
 
