@@ -212,3 +212,23 @@ def test_angles_are_told_by_periodicity_not_by_name():
     assert [is_angle(s, c) for c in s.coordinates] == [False, False, False, True]
     cone = cat.particle_on_cone()
     assert [is_angle(cone, c) for c in cone.coordinates] == [False, True]  # rho is not
+
+
+def test_animation_player_names_its_controls_and_describes_its_frame():
+    s = cat.simple_pendulum()
+    run = s.simulate({"m": 1, "l": 1, "g": 9.81}, [1.0, 0], (0, 2))
+    said = "Animation of the pendulum swinging <twice> & back."
+    html = animation_html(animate(run, s, frames=6, description=said))
+    assert 'alt="Animation of the pendulum swinging &lt;twice&gt; &amp; back."' in html
+    buttons = re.findall(r"<button[^>]*>(.*?)</button>", html)
+    names = re.findall(r'<button[^>]*aria-label="([^"]+)"', html)
+    assert len(buttons) == len(names) == 9 and "Play" in names and "Pause" in names
+    # each button is an inline SVG icon only: no symbol that needs a font
+    assert all(re.fullmatch(r"<svg [^>]*><path d=\"[^\"]+\"/></svg>", b) for b in buttons)
+    slider = re.search(r'<input type="range" id="([^"]+)"', html)
+    assert slider and f'<label for="{slider.group(1)}">' in html
+    assert "flex-wrap: wrap" in html and "width: 100%" in html and "height: auto" in html
+    # without a description, the title makes the sentence
+    titled = animation_html(animate(run, s, frames=3, title="the $m$ pendulum"))
+    alt = re.search(r'<img [^>]*alt="([^"]+)"', titled).group(1)
+    assert alt.startswith("Animation of the m pendulum") and "$" not in alt

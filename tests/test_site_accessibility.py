@@ -197,3 +197,84 @@ def test_axe_finds_no_critical_or_serious_violation_light_and_dark(site):
 def _axe_version() -> str:
     match = re.search(r"axe v([\d.]+)", AXE.read_text()[:200])
     return match.group(1) if match else "?"
+
+
+PLAYER_CHECK = """(img) => {
+  const player = img.closest(".animation");
+  const column = player.parentElement.getBoundingClientRect();
+  const box = img.getBoundingClientRect();
+  const controls = [...player.querySelectorAll("button, input, select")].map(el => {
+    const r = el.getBoundingClientRect();
+    const label = el.getAttribute("aria-label") || el.getAttribute("title") || "";
+    const labelled = el.labels && el.labels.length > 0;
+    return {
+      tag: el.tagName.toLowerCase(), left: r.left, right: r.right, top: r.top,
+      name: label.trim(), labelled: labelled, text: el.textContent.trim(),
+      svg: el.querySelectorAll("svg").length,
+    };
+  });
+  return {
+    width: box.width, height: box.height, natural: img.naturalWidth, alt: img.alt,
+    column: column.width, columnLeft: column.left, columnRight: column.right,
+    controls: controls, viewport: window.innerWidth,
+  };
+}"""
+
+
+def player_problems(got: dict, where: str, phone: bool) -> list[str]:
+    """What is wrong with one animation player, as measured by PLAYER_CHECK."""
+    problems = []
+    # Fills the column (up to the player's cap of 36rem = 576 px) and shrinks with it.
+    wanted = min(got["column"], 576)
+    if got["width"] < wanted - 2 or got["width"] > got["column"] + 1:
+        problems.append(
+            f"{where}: frame {got['width']:.0f} px wide in a column of {got['column']:.0f} px"
+        )
+    if path_like(got["alt"], ""):
+        problems.append(f"{where}: frame alt {got['alt']!r}")
+    buttons = [c for c in got["controls"] if c["tag"] == "button"]
+    if len(buttons) < 9:
+        problems.append(f"{where}: {len(buttons)} buttons, not 9")
+    for c in got["controls"]:
+        if c["right"] > got["columnRight"] + 1 or c["left"] < got["columnLeft"] - 1:
+            problems.append(f"{where}: a {c['tag']} ({c['name']}) runs off the column")
+        if c["tag"] == "button" and (not c["name"] or c["svg"] != 1 or c["text"]):
+            problems.append(
+                f"{where}: button {c['name'] or c['text']!r} is not an SVG icon with a name"
+            )
+        if c["tag"] in ("input", "select") and not (c["labelled"] or c["name"]):
+            problems.append(f"{where}: a {c['tag']} without a label")
+    if phone and len({round(c["top"]) for c in buttons}) < 2:
+        problems.append(f"{where}: the controls do not wrap on a phone")
+    return problems
+
+
+@pytest.mark.parametrize("size", [(1280, 800), (390, 844)], ids=["desktop", "phone"])
+def test_animation_players_fill_the_column_and_name_their_controls(site, size):
+    base, b, html = site
+    problems, players = [], 0
+    context = b.new_context(viewport={"width": size[0], "height": size[1]})
+    for path in all_pages(html):
+        if "_anim_img" not in (html / path).read_text():
+            continue
+        page = context.new_page()
+        page.goto(f"{base}/{path}", wait_until="load")
+        _open_folds(page)
+        images = page.locator("img[id^='_anim_img']")
+        for i in range(images.count()):
+            players += 1
+            img = images.nth(i)
+            img.scroll_into_view_if_needed()
+            where = f"{path} #{i} at {size[0]}px"
+            problems += player_problems(img.evaluate(PLAYER_CHECK), where, size[0] < 500)
+            before = img.get_attribute("src")
+            player = img.locator("xpath=ancestor::div[contains(@class,'animation')][1]")
+            player.locator("button[title='Play']").first.click()
+            page.wait_for_timeout(600)
+            if img.get_attribute("src") == before:
+                problems.append(f"{where}: does not play")
+        page.close()
+    context.close()
+    print(f"\n{players} animation players checked at {size[0]}x{size[1]}")
+    assert players >= 10, f"only {players} animation players found"
+    assert not problems, "\n".join(problems)
