@@ -12,6 +12,7 @@ exclude_patterns:
   - README.md
   - "book/_static/**"
   - "book/_ext/**"
+  - "book/_templates/**"
   - .ci
   - .pytest_cache
   - .ruff_cache
@@ -103,6 +104,8 @@ sphinx:
     # MathJax is vendored (book/_static/mathjax): the site loads nothing from other hosts.
     html_static_path: ["book/_static"]
     html_css_files: ["custom.css"]
+    # Two of the theme's components with accessible names (see each file's comment).
+    templates_path: ["book/_templates"]
     html_context:
       default_mode: auto
     mathjax_path: mathjax/tex-svg-full.js

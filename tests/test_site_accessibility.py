@@ -109,6 +109,8 @@ def _audit(page) -> list[dict]:
         """async (tags) => {
           const result = await axe.run(document, {
             runOnly: {type: "tag", values: tags}, resultTypes: ["violations"],
+            // WCAG 2.5.3 (level A), which axe 4.10 still tags as experimental
+            rules: {"label-content-name-mismatch": {enabled: true}},
           });
           return result.violations.map(v => ({
             id: v.id, impact: v.impact, help: v.help,
@@ -168,7 +170,6 @@ def test_axe_finds_no_critical_or_serious_violation_light_and_dark(site):
         for path in all_pages(html):
             page = context.new_page()
             page.goto(f"{base}/{path}", wait_until="load")
-            page.wait_for_load_state("networkidle")
             if page.locator(".math").count():
                 wait_for_mathjax(page)
             theme = page.evaluate("() => document.documentElement.dataset.theme")
