@@ -476,7 +476,8 @@ def _description(anim) -> str:
     title = getattr(anim, "_lagrange_title", None)
     span = getattr(anim, "_lagrange_span", None)
     when = f" from t = {span[0]:.3g} to t = {span[1]:.3g}" if span else ""
-    what = f"the {_plain_title(title)}" if title else "the system"
+    what = re.sub(r"^(the|a|an)\s+", "", _plain_title(title)) if title else "system"
+    what = f"the {what}"
     return f"Animation of {what}: its sketch moving{when}, drawn from the system's own equations."
 
 

@@ -4,7 +4,8 @@ A Jupyter server (JupyterLab) is started on 127.0.0.1 with a token, over a copy 
 book/interactive (so that nothing is saved into the book). Each notebook is opened in
 headless chromium, all its cells are run, the first slider of the first explorer is moved
 with the keyboard, and the test asserts that the explorer's figure changed and that no
-error output appeared. The server is stopped whatever the outcome.
+error output appeared; then the notebook's recorded animation is played with its Play
+button. The server is stopped whatever the outcome.
 """
 
 from __future__ import annotations
@@ -169,6 +170,18 @@ def test_notebook_runs_and_its_slider_redraws_the_figure(lab, name):
             timeout=30_000,
         )
         STATS["slider_moves"] += 1
+        # The recorded animation's player (lagrange_lib.plotting) plays in JupyterLab too.
+        frame = page.locator(".jp-Notebook:visible img[id^='_anim_img']").first
+        frame.wait_for(timeout=30_000)
+        frame.scroll_into_view_if_needed()
+        still = frame.get_attribute("src")
+        player = frame.locator("xpath=ancestor::div[contains(@class,'animation')][1]")
+        player.locator("button[aria-label='Play']").click()
+        page.wait_for_function(
+            "([el, before]) => el.getAttribute('src') !== before",
+            arg=[frame.element_handle(), still],
+            timeout=10_000,
+        )
         STATS["notebooks"] += 1
         assert not errors, f"{name}: page errors {errors}"
     finally:
