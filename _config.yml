@@ -104,6 +104,7 @@ sphinx:
     # MathJax is vendored (book/_static/mathjax): the site loads nothing from other hosts.
     html_static_path: ["book/_static"]
     html_css_files: ["custom.css"]
+    html_js_files: ["scroll-focus.js"]
     # Two of the theme's components with accessible names (see each file's comment).
     templates_path: ["book/_templates"]
     html_context:

@@ -12,7 +12,9 @@ for every page, and the audit fails if one comes back.
 2. **Code that scrolls cannot be reached by keyboard.** A code cell or output wider than the
    column scrolls sideways, but a ``<pre>`` takes no focus, so the hidden part is out of a
    keyboard user's reach (axe ``scrollable-region-focusable``, serious). Every highlighted
-   block's ``<pre>`` gets ``tabindex="0"``.
+   block's ``<pre>`` gets ``tabindex="0"`` here. The theme's script then sets each block's
+   tab stop once, at load, from whether it scrolls, so a block in a folded solution (no width
+   yet) loses it; ``book/_static/scroll-focus.js`` gives it back when the block is unfolded.
 3. **The bibliography's list has no items.** docutils marks the citation list
    ``role="list"`` and each citation ``role="doc-biblioentry"``, a role that DPUB-ARIA 1.1
    deprecates and that is not a list item (axe ``aria-required-children``, critical, and
@@ -24,7 +26,8 @@ from __future__ import annotations
 import re
 
 _SUMMARY = re.compile(
-    r'(<a class="reference internal" href="[^"]*">(?P<title>.*?)</a>\s*<details[^>]*>\s*)'
+    r'(<a class="[^"]*\breference internal\b[^"]*" href="[^"]*">(?P<title>.*?)</a>\s*'
+    r"<details[^>]*>\s*)"
     r"<summary>"
 )
 _HIGHLIGHT_PRE = re.compile(r'(<div class="highlight"><pre)(?![^>]*tabindex)')
