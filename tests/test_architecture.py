@@ -33,6 +33,7 @@ FLOORS: dict[str, int] = {
 #: Third-party packages allowed only from a floor up: {package: lowest floor}.
 HEAVY = {
     "matplotlib": FLOORS["plotting"],
+    "PIL": FLOORS["plotting"],  # Pillow, which matplotlib requires: the player's frames
     "ipywidgets": FLOORS["widgets"],
     "IPython": FLOORS["widgets"],
 }
