@@ -73,6 +73,7 @@ sphinx:
     numbering: book/_ext
     page_weight: book/_ext
     search: book/_ext
+    accessibility: book/_ext
   extra_extensions:
     - sphinx_exercise
     - sphinx_proof
@@ -105,9 +106,11 @@ sphinx:
     nitpicky: true
     # MathJax is vendored (book/_static/mathjax): the site loads nothing from other hosts.
     html_static_path: ["book/_static"]
-    # book/_templates/layout.html: the theme's page without its Font Awesome script.
-    templates_path: ["book/_templates"]
     html_css_files: ["custom.css"]
+    html_js_files: ["scroll-focus.js"]
+    # book/_templates: the theme's page without its Font Awesome script (layout.html), and two
+    # of its components with accessible names (see each file's comment).
+    templates_path: ["book/_templates"]
     html_context:
       default_mode: auto
     # Only the MathJax components the book uses, not a combined bundle: the loader, TeX input with
