@@ -102,6 +102,8 @@ sphinx:
     # MathJax is vendored (book/_static/mathjax): the site loads nothing from other hosts.
     html_static_path: ["book/_static"]
     html_css_files: ["custom.css"]
+    # Marks display equations that scroll sideways, for the cue in custom.css.
+    html_js_files: ["math-scroll.js"]
     html_context:
       default_mode: auto
     mathjax_path: mathjax/tex-svg-full.js

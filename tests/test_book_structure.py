@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import ast
 import json
 from pathlib import Path
 
@@ -91,3 +92,37 @@ def test_notebook_runs_on_the_python3_kernel_and_uses_the_library(path: Path):
     code = "\n".join("".join(c["source"]) for c in nb["cells"] if c["cell_type"] == "code")
     assert "lagrange_lib" in code, f"{path.name} does not call lagrange_lib"
     assert "assert " in code, f"{path.name} checks nothing: a page verifies what it states"
+
+
+#: The tags that fold a cell's code away on the site (MyST-NB), leaving its output.
+HIDDEN_INPUT = {"hide-input", "remove-input"}
+
+
+def setup_statements(source: str) -> bool:
+    """Whether a code cell only sets up: imports, definitions, names, printing and figure style.
+
+    IPython magics (``%matplotlib inline``) are set-up too. A cell that imports anything and
+    then also computes or draws is a set-up cell as well: it opens the page with its imports.
+    """
+    code = "\n".join(line for line in source.splitlines() if not line.lstrip().startswith("%"))
+    body = ast.parse(code).body
+    return any(isinstance(node, ast.Import | ast.ImportFrom) for node in body)
+
+
+@pytest.mark.parametrize("path", notebooks(), ids=lambda p: str(p.relative_to(BOOK)))
+def test_the_setup_cell_is_folded_so_the_page_opens_with_its_text(path: Path):
+    """The first code cell, when it imports (a set-up cell), is tagged hide-input or remove-input.
+
+    On the site its code is then folded behind a toggle (its output stays), so the page opens
+    with its text, not with a block of imports.
+    """
+    nb = json.loads(path.read_text())
+    code = [c for c in nb["cells"] if c["cell_type"] == "code"]
+    assert code, f"{path.name} has no code cell"
+    first = code[0]
+    if setup_statements("".join(first["source"])):
+        tags = set(first["metadata"].get("tags", []))
+        assert tags & HIDDEN_INPUT, (
+            f"{path.name}: the set-up cell (the first code cell, with the imports) is not tagged "
+            "hide-input or remove-input, so the page opens with code"
+        )

@@ -1,0 +1,217 @@
+"""The page layout in a real browser, at a desktop and at a phone width: equations and set-up.
+
+Every page of the table of contents is opened at 1280×800 and at 390×844 (light mode), with
+every folded solution opened, so that what a reader can unfold is measured too.
+
+- A display equation (MathJax's ``mjx-container[display="true"]``, in the text or in a cell's
+  sympy output) must fit its box. At the phone width one that cannot fit may scroll, but then it
+  carries the visible scroll cue of book/_static/custom.css (a fading shadow at the clipped
+  edge), not only a scrollbar; on the desktop none may be wider than its box at all.
+- The first thing a reader sees after a page's title is prose, not a code cell.
+
+A few pages are saved at both sizes in _build/screenshots/layout/ for a person to look at.
+"""
+
+from __future__ import annotations
+
+import re
+
+import pytest
+from browser import browser, serve
+
+from conftest import ROOT
+from test_book_structure import toc_files
+
+pytestmark = pytest.mark.slow
+
+SCREENSHOTS = ROOT / "_build" / "screenshots" / "layout"
+SCREENSHOT_PAGES = [
+    "book/coordinates",
+    "book/metric_tensor",
+    "book/constraints",
+    "book/applications/atwood",
+    "book/interactive/hoop",
+]
+SIZES = {"desktop": (1280, 800), "phone": (390, 844)}
+#: Sub-pixel rounding of the layout engine.
+SLACK = 1.0
+
+# Every display equation: how wide its typeset content is, how wide the box that holds it is,
+# whether it stays inside the page's column, and whether it carries the scroll cue.
+MEASURE = """() => [...document.querySelectorAll('mjx-container[display="true"]')].map(c => {
+  const block = c.closest('.math') || c.parentElement;
+  const number = block.querySelector('.eqno');
+  const style = getComputedStyle(c);
+  const column = c.closest('article') || document.body;
+  return {
+    label: number ? number.textContent.replace('#', '').trim() : '',
+    id: block.id || '',
+    output: !!c.closest('.cell_output'),
+    text: (c.querySelector('mjx-assistive-mml, math') || c).textContent.slice(0, 60),
+    content: c.scrollWidth,
+    box: c.clientWidth,
+    right: c.getBoundingClientRect().right,
+    blockRight: block.getBoundingClientRect().right,
+    columnRight: column.getBoundingClientRect().right,
+    cue: c.classList.contains('math-scrolls') && style.overflowX === 'auto'
+      && style.backgroundImage !== 'none',
+  };
+})"""
+
+
+# What a reader meets first below the page's title: prose, a code cell's visible code, or
+# another block (an output, a figure). Cells that show nothing (their code removed or folded,
+# no output) are passed over; a folded code cell's toggle is not code. And the first code that
+# the page shows at all (the set-up cell's imports should not be it).
+OPENING = """() => {
+  const title = document.querySelector('article h1');
+  if (!title) return {kind: 'no title'};
+  const visible = e => e.offsetHeight > 0 && getComputedStyle(e).visibility !== 'hidden';
+  const code = [...document.querySelectorAll('article .cell_input')].find(visible);
+  const result = found => Object.assign(found, {code: code ? code.textContent : ''});
+  for (let e = title.nextElementSibling; e; e = e.nextElementSibling) {
+    if (!visible(e)) continue;
+    const text = e.textContent.trim().slice(0, 60);
+    if (e.matches('div.cell')) {
+      const shown = [...e.querySelectorAll('.cell_input')].some(i => visible(i));
+      if (shown) return result({kind: 'code', text});
+      const output = [...e.querySelectorAll('.cell_output')].some(o => visible(o));
+      if (output) return result({kind: 'output', text});
+      continue;
+    }
+    const prose = 'p, ul, ol, dl, blockquote, .admonition, .epigraph';
+    if (e.matches(prose)) return result({kind: 'prose', text});
+    if (e.matches('section')) return result({kind: 'heading', text});
+    return result({kind: e.tagName.toLowerCase(), text});
+  }
+  return result({kind: 'nothing'});
+}"""
+
+
+def open_page(b, base: str, entry: str, size: tuple[int, int]):
+    """A page at one viewport, light mode, typeset, as a reader first sees it."""
+    page = b.new_page(viewport={"width": size[0], "height": size[1]}, color_scheme="light")
+    page.add_init_script(
+        "localStorage.setItem('theme', 'light'); localStorage.setItem('mode', 'light');"
+    )
+    page.goto(f"{base}/{entry}.html", wait_until="load")
+    page.wait_for_load_state("networkidle")
+    if page.locator(".math").count():
+        page.wait_for_function(
+            "() => window.MathJax && MathJax.startup && MathJax.startup.promise", timeout=30_000
+        )
+        page.evaluate("async () => { await MathJax.startup.promise; }")
+    return page
+
+
+def unfold(page):
+    """Open every folded solution and every folded block, so that what they hold is measured."""
+    toggles = page.locator(".toggle-button")
+    for i in range(toggles.count()):
+        if toggles.nth(i).is_visible() and toggles.nth(i).get_attribute("aria-expanded") != "true":
+            toggles.nth(i).click()
+    page.evaluate("() => document.querySelectorAll('details').forEach(d => { d.open = true; })")
+    page.wait_for_timeout(300)  # the scroll cue is set when a box changes size
+
+
+def measure(page) -> list[dict]:
+    return page.evaluate(MEASURE)
+
+
+def too_wide(equations: list[dict]) -> list[dict]:
+    """The equations whose content is wider than their box, or that stick out of the column."""
+    return [
+        e
+        for e in equations
+        if e["content"] > e["box"] + SLACK
+        or e["right"] > e["blockRight"] + SLACK
+        or e["right"] > e["columnRight"] + SLACK
+    ]
+
+
+def describe(entry: str, e: dict) -> str:
+    where = "sympy output" if e["output"] else f"equation {e['label'] or e['id'] or '(unlabelled)'}"
+    cue = ", with scroll cue" if e["cue"] else ""
+    return f"{entry}: {where}: {e['content']} px in a {e['box']} px box{cue}: {e['text']!r}"
+
+
+@pytest.fixture(scope="module")
+def site(built_site):
+    with serve(built_site) as base, browser() as b:
+        yield base, b
+
+
+@pytest.fixture(scope="module")
+def layout(site):
+    """Every page at both sizes: the wide equations, and a screenshot of the chosen pages."""
+    base, b = site
+    SCREENSHOTS.mkdir(parents=True, exist_ok=True)
+    found: dict[str, dict[str, list[dict]]] = {name: {} for name in SIZES}
+    openings: dict[str, dict[str, dict]] = {name: {} for name in SIZES}
+    counted = {name: 0 for name in SIZES}
+    for name, size in SIZES.items():
+        for entry in toc_files():
+            page = open_page(b, base, entry, size)
+            openings[name][entry] = page.evaluate(OPENING)
+            if entry in SCREENSHOT_PAGES:
+                shot = SCREENSHOTS / f"{entry.split('/')[-1]}-{size[0]}.png"
+                page.screenshot(path=str(shot), full_page=True)
+            unfold(page)
+            equations = measure(page)
+            counted[name] += len(equations)
+            found[name][entry] = too_wide(equations)
+            page.close()
+    for name in SIZES:
+        wide = [describe(entry, e) for entry, es in found[name].items() for e in es]
+        print(f"\n{name}: {counted[name]} display equations, {len(wide)} wider than their box")
+        print("\n".join(wide))
+    return found, counted, openings
+
+
+def test_desktop_equations_fit_their_column(layout):
+    found, counted, _ = layout
+    assert counted["desktop"] > 100, "too few display equations measured: is MathJax running?"
+    wide = [describe(entry, e) for entry, es in found["desktop"].items() for e in es]
+    assert not wide, "display equations wider than their box at 1280 px:\n" + "\n".join(wide)
+
+
+def test_phone_equations_fit_or_show_that_they_scroll(layout):
+    found, counted, _ = layout
+    assert counted["phone"] == counted["desktop"]
+    problems = [
+        describe(entry, e)
+        for entry, es in found["phone"].items()
+        for e in es
+        if not e["cue"] or e["right"] > e["columnRight"] + SLACK
+    ]
+    assert not problems, "display equations cut at 390 px with no scroll cue:\n" + "\n".join(
+        problems
+    )
+
+
+def test_screenshots_saved(layout):
+    for entry in SCREENSHOT_PAGES:
+        for width, _ in SIZES.values():
+            shot = SCREENSHOTS / f"{entry.split('/')[-1]}-{width}.png"
+            assert shot.stat().st_size > 10_000, shot
+
+
+IMPORT = re.compile(r"^\s*(import|from)\s+\w", re.MULTILINE)
+
+
+def test_every_page_opens_with_prose_not_code(layout):
+    """Text comes first after the title, and the first code shown is not the set-up's imports."""
+    _, _, openings = layout
+    wrong = [
+        f"{name}: {entry}: first after the title: {first['kind']}: {first.get('text', '')!r}"
+        for name in SIZES
+        for entry, first in openings[name].items()
+        if first["kind"] not in ("prose", "heading")
+    ]
+    wrong += [
+        f"{name}: {entry}: the first code shown imports: {first['code'][:80]!r}"
+        for name in SIZES
+        for entry, first in openings[name].items()
+        if IMPORT.search(first.get("code", ""))
+    ]
+    assert not wrong, "pages that open with something other than text:\n" + "\n".join(wrong)
