@@ -29,6 +29,8 @@ __all__ = [
     "coordinates",
     "check_coordinates",
     "dotted",
+    "lines",
+    "Lines",
     "tex_name",
     "cartesian",
     "polar",
@@ -240,3 +242,122 @@ def spherical(r, theta, phi) -> sp.Matrix:
             r * sp.cos(theta),
         ]
     )
+
+
+#: How wide a displayed line may be, in characters of sympy's pretty printer (about 10 CSS px
+#: each in MathJax's output): a line of this width fits the book's text column on a desktop.
+LINE_WIDTH = 52
+
+
+def _width(expr) -> int:
+    """The width of an expression as sympy's 2-D pretty printer lays it out, in characters."""
+    return max((len(row) for row in sp.pretty(expr, use_unicode=True).splitlines()), default=0)
+
+
+def _broken(expr, width: int) -> list[str]:
+    r"""LaTeX for expr in pieces of at most ``width``: a long sum is cut between its terms.
+
+    A sum is cut into runs of terms; a product with one long sum as a factor keeps the other
+    factors in front and cuts the sum inside ``\bigl( … \bigr)`` (which, unlike ``\left(``,
+    may open on one line and close on another). Anything else stays whole.
+    """
+    expr = sp.sympify(expr)
+    if _width(expr) <= width:
+        return [sp.latex(expr)]
+    if isinstance(expr, sp.Mul):
+        sums = [f for f in expr.args if isinstance(f, sp.Add)]
+        if sums:
+            inner = max(sums, key=_width)
+            rest = sp.Mul(*[f for f in expr.args if f is not inner])
+            front = "" if rest == 1 else ("-" if rest == -1 else sp.latex(rest) + r"\,")
+            pieces = _broken(inner, width - _width(rest))
+            pieces[0] = front + r"\bigl(" + pieces[0]
+            pieces[-1] += r"\bigr)"
+            return pieces
+    if not isinstance(expr, sp.Add):
+        return [sp.latex(expr)]
+    runs: list[list] = [[]]
+    used = 0
+    for term in sp.Add.make_args(expr):  # in sympy's printing order
+        size = _width(term) + 3
+        if runs[-1] and used + size > width:
+            runs.append([])
+            used = 0
+        runs[-1].append(term)
+        used += size
+    out = []
+    for i, run in enumerate(runs):
+        text = sp.latex(sp.Add(*run, evaluate=False)) if len(run) > 1 else sp.latex(run[0])
+        if i and not text.startswith("-"):
+            text = "+ " + text
+        out.append(text)
+    return out
+
+
+class Lines:
+    r"""Equations shown one per line, each long one cut between its terms (see :func:`lines`)."""
+
+    def __init__(self, rows: list, width: int):
+        self.rows, self.width = rows, width
+
+    def latex_rows(self) -> list[str]:
+        """The rows of the ``aligned`` block, each ``lhs &= rhs`` or ``& expr``."""
+        out = []
+        for row in self.rows:
+            if isinstance(row, sp.Equality):
+                lhs, rhs = row.lhs, row.rhs
+                if rhs == 0 and _width(lhs) > self.width:
+                    pieces = _broken(lhs, self.width)
+                    out.append("& " + pieces[0])
+                    out += [r"&\quad " + p for p in pieces[1:]]
+                    out[-1] += " = 0"
+                    continue
+                pieces = _broken(rhs, self.width - _width(lhs))
+                out.append(sp.latex(lhs) + " &= " + pieces[0])
+                out += [r"&\qquad " + p for p in pieces[1:]]
+            else:
+                pieces = _broken(row, self.width)
+                out.append("& " + pieces[0])
+                out += [r"&\quad " + p for p in pieces[1:]]
+        return out
+
+    def _repr_latex_(self) -> str:
+        body = r" \\ ".join(self.latex_rows())
+        return rf"$\displaystyle \begin{{aligned}} {body} \end{{aligned}}$"
+
+    def __repr__(self) -> str:
+        return "\n".join(sp.sstr(row) for row in self.rows)
+
+
+def lines(*rows, width: int = LINE_WIDTH) -> Lines:
+    r"""Show equations one per line, aligned at their ``=``, long ones cut between terms.
+
+    ``rows`` are sympy equations or expressions, or lists, tuples and dicts of them (a dict
+    ``{q: value}`` shows ``q = value``); each becomes a line of an ``aligned`` block, and a
+    line wider than ``width`` characters (of sympy's pretty printer) is continued on the next.
+    For display only: the page's text column holds what a tuple or a long sum would overflow.
+
+    >>> import sympy as sp
+    >>> x, y = sp.symbols("x y")
+    >>> shown = lines(sp.Eq(x, 1), {y: 2})
+    >>> print(shown.latex_rows())
+    ['x &= 1', 'y &= 2']
+    >>> for row in lines(sum(sp.symbols("a:6")), width=12).latex_rows():
+    ...     print(row)
+    & a_{0} + a_{1}
+    &\quad + a_{2} + a_{3}
+    &\quad + a_{4} + a_{5}
+    """
+    flat: list = []
+
+    def add(row):
+        if isinstance(row, dict):
+            flat.extend(sp.Eq(k, v, evaluate=False) for k, v in row.items())
+        elif isinstance(row, list | tuple):
+            for item in row:
+                add(item)
+        else:
+            flat.append(row if isinstance(row, sp.Basic) else sp.sympify(row))
+
+    add(rows)
+    return Lines(flat, width)

@@ -9,8 +9,11 @@ matplotlib pen of this module.
 
 from __future__ import annotations
 
+import base64
 import contextlib
+import io
 import re
+import sys
 from collections.abc import Mapping, Sequence
 from typing import Any
 
@@ -27,6 +30,7 @@ from .numerics import bind_parameters
 __all__ = [
     "STYLE",
     "book_style",
+    "text_metadata",
     "ConfigurationDrawing",
     "draw_configuration",
     "plot_time_series",
@@ -66,15 +70,83 @@ _RC: dict[str, Any] = {
 }
 
 
+#: The PNG text keys under which a figure records its smallest text and its resolution, so that
+#: the size of its text on a page can be computed from the image alone (see text_metadata).
+TEXT_KEY = "lagrange_lib:smallest-text-pt"
+DPI_KEY = "lagrange_lib:dpi"
+
+
+def text_metadata(fig, dpi: float | None = None) -> dict[str, str]:
+    """PNG text chunks for a figure: its smallest visible text in points, and its dpi.
+
+    The text of a figure saved at ``dpi`` is ``pt * dpi / 72`` pixels tall in the image; a
+    page that shows the image at a width ``w`` of its natural width ``W`` shows it at
+    ``pt * dpi / 72 * w / W`` CSS pixels. The figure knows its fonts; the page only knows its
+    layout: these two chunks carry the first to the second.
+
+    >>> fig, ax = plt.subplots(figsize=(2, 2), dpi=80)
+    >>> _ = ax.set_title("a", fontsize=12); _ = ax.tick_params(labelsize=7)
+    >>> text_metadata(fig)
+    {'lagrange_lib:smallest-text-pt': '7', 'lagrange_lib:dpi': '80'}
+    >>> plt.close(fig)
+    """
+    fig.draw_without_rendering()  # tick labels get their text when the figure is drawn
+    sizes = [
+        text.get_fontsize()
+        for text in fig.findobj(mpl.text.Text)
+        if text.get_visible() and text.get_text().strip() and text.figure is fig
+    ]
+    smallest = min(sizes) if sizes else 0
+    return {TEXT_KEY: f"{smallest:g}", DPI_KEY: f"{fig.dpi if dpi is None else dpi:g}"}
+
+
+def _png_with_text_sizes(fig) -> str | None:
+    """A notebook's PNG of a figure, made as the inline backend makes it, with text_metadata.
+
+    Like the inline backend: nothing for an empty figure, the figure's own dpi and colours,
+    ``bbox_inches="tight"``, base64 text.
+    """
+    if not fig.axes and not fig.lines:
+        return None
+    buffer = io.BytesIO()
+    fig.canvas.print_figure(
+        buffer,
+        format="png",
+        dpi=fig.dpi,
+        facecolor=fig.get_facecolor(),
+        edgecolor=fig.get_edgecolor(),
+        bbox_inches="tight",
+        metadata=text_metadata(fig),
+    )
+    return base64.b64encode(buffer.getvalue()).decode("ascii")
+
+
+def _record_text_sizes() -> None:
+    """In a notebook, draw every figure's PNG with its smallest text size and dpi recorded.
+
+    The notebook's shell is the one the kernel already runs: it is looked up, not imported
+    (IPython stays a dependency of the widgets floor), and outside IPython nothing happens.
+    """
+    shell_module = sys.modules.get("IPython")
+    shell = shell_module.get_ipython() if shell_module is not None else None
+    if shell is None:
+        return
+    formatter = shell.display_formatter.formatters["image/png"]
+    formatter.for_type(mpl.figure.Figure, _png_with_text_sizes)
+
+
 @contextlib.contextmanager
 def book_style():
     """The shared, clean style of the book's figures (white background, readable in dark mode).
 
     Only the style keys are set and restored. (``matplotlib.rc_context`` would also restore
     the backend and interactive mode, and in a notebook that stops later figures from
-    being shown.)
+    being shown.) In a notebook, figures from then on carry their smallest text size and dpi
+    in their PNG (:func:`text_metadata`), so that the site's tests can check how large their
+    text is on the page.
     """
     plt.get_backend()  # settle the backend before anything is changed
+    _record_text_sizes()
     params: dict[str, Any] = mpl.rcParams  # type: ignore[assignment]
     saved = {key: params[key] for key in _RC}
     params.update(_RC)
@@ -82,6 +154,9 @@ def book_style():
         yield
     finally:
         params.update(saved)
+        # The inline backend installs its own PNG maker when it loads, at a notebook's first
+        # figure (possibly made inside this block): install ours again after it.
+        _record_text_sizes()
 
 
 # --- drawing a sketch -------------------------------------------------------------------
@@ -325,7 +400,7 @@ def animate(
         )
         if title:
             ax.set_title(title)
-        clock = ax.text(0.02, 0.96, "", transform=ax.transAxes, va="top", fontsize=8)
+        clock = ax.text(0.02, 0.96, "", transform=ax.transAxes, va="top", fontsize=9)
         fig.tight_layout()  # small figures keep their axis labels
 
         def frame(i):
@@ -362,6 +437,21 @@ def _offline(html: str) -> str:
     return html
 
 
+def _jshtml(anim, default_mode: str) -> str:
+    """matplotlib's ``to_jshtml``, with every frame's PNG carrying :func:`text_metadata`."""
+    import tempfile
+    from pathlib import Path
+
+    metadata = text_metadata(anim._fig)
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder, "animation.html")
+        writer = mpl_animation.HTMLWriter(
+            fps=1000 / anim._interval, embed_frames=True, default_mode=default_mode
+        )
+        anim.save(str(path), writer=writer, savefig_kwargs={"metadata": metadata})
+        return path.read_text()
+
+
 def animation_html(anim, max_bytes: int = 2_000_000) -> str:
     """The animation as self-contained HTML/JavaScript (``to_jshtml``), within a byte budget.
 
@@ -369,7 +459,7 @@ def animation_html(anim, max_bytes: int = 2_000_000) -> str:
     when ``animation.embed_limit`` is reached, or when the page would exceed ``max_bytes``.
     """
     limit = float(mpl.rcParams["animation.embed_limit"]) * 1024 * 1024
-    html = _offline(anim.to_jshtml(default_mode="loop"))
+    html = _offline(_jshtml(anim, default_mode="loop"))
     expected = getattr(anim, "_lagrange_frames", None)
     if expected is not None:
         found = len(re.findall(r"frames\[\d+\] = ", html))

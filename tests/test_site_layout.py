@@ -14,10 +14,14 @@ A few pages are saved at both sizes in _build/screenshots/layout/ for a person t
 
 from __future__ import annotations
 
+import base64
+import io
 import re
 
 import pytest
 from browser import browser, serve
+
+from lagrange_lib.plotting import DPI_KEY, TEXT_KEY
 
 from conftest import ROOT
 from test_book_structure import toc_files
@@ -66,7 +70,11 @@ MEASURE = """() => [...document.querySelectorAll('mjx-container[display="true"]'
 OPENING = """() => {
   const title = document.querySelector('article h1');
   if (!title) return {kind: 'no title'};
-  const visible = e => e.offsetHeight > 0 && getComputedStyle(e).visibility !== 'hidden';
+  // A closed <details> keeps its content laid out (content-visibility), so ask the browser
+  // whether an element is shown, and look for a closed fold around it too.
+  const visible = e => e.offsetHeight > 0 && getComputedStyle(e).visibility !== 'hidden'
+    && (!e.checkVisibility || e.checkVisibility())
+    && !(e.closest('details:not([open])') && !e.closest('summary'));
   const code = [...document.querySelectorAll('article .cell_input')].find(visible);
   const result = found => Object.assign(found, {code: code ? code.textContent : ''});
   for (let e = title.nextElementSibling; e; e = e.nextElementSibling) {
@@ -86,6 +94,17 @@ OPENING = """() => {
   }
   return result({kind: 'nothing'});
 }"""
+
+
+# Every content image of the page (cell outputs, figures, an animation's current frame): where
+# its PNG is, its natural width and the width it is shown at.
+IMAGES = """() => [...document.querySelectorAll('article img')].map(img => ({
+  src: img.getAttribute('src'),
+  url: img.src,
+  natural: img.naturalWidth,
+  shown: img.getBoundingClientRect().width,
+  animation: img.id.startsWith('_anim_img'),
+}))"""
 
 
 def open_page(b, base: str, entry: str, size: tuple[int, int]):
@@ -112,6 +131,39 @@ def unfold(page):
             toggles.nth(i).click()
     page.evaluate("() => document.querySelectorAll('details').forEach(d => { d.open = true; })")
     page.wait_for_timeout(300)  # the scroll cue is set when a box changes size
+
+
+def read_png(page, image: dict) -> dict:
+    """The image's PNG text chunks and resolution, read from the file the page shows."""
+    from PIL import Image
+
+    if image["url"].startswith("data:"):
+        data = base64.b64decode(image["url"].split(",", 1)[1])
+    else:
+        data = page.request.get(image["url"]).body()
+    png = Image.open(io.BytesIO(data))
+    image.update(size=png.size, info={k: v for k, v in png.info.items() if isinstance(v, str)})
+    image["dpi"] = png.info.get("dpi", (None,))[0]
+    return image
+
+
+def text_size(image: dict) -> float | None:
+    """The smallest text of a figure on the page, in CSS px; None when the PNG has no record.
+
+    The figure writes, into its PNG's text chunks (lagrange_lib.plotting.text_metadata), the
+    smallest font size in points among its visible texts and the dpi it was saved at: in the
+    image that text is pt * dpi / 72 pixels tall, and the page scales the image by its
+    displayed width over its natural width. The font size comes from the figure at the moment
+    it is saved (so a figure's own fontsize= or rcParams count, whatever set them), the scale
+    from the browser's layout; the dpi is checked against the PNG's pHYs chunk, which
+    matplotlib writes from the same dpi. Nothing here is a table of figures.
+    """
+    info = image["info"]
+    if TEXT_KEY not in info or DPI_KEY not in info:
+        return None
+    dpi = float(info[DPI_KEY])
+    assert image["dpi"] is None or abs(image["dpi"] - dpi) < 0.5, image
+    return float(info[TEXT_KEY]) * dpi / 72 * image["shown"] / image["size"][0]
 
 
 def measure(page) -> list[dict]:
@@ -148,6 +200,7 @@ def layout(site):
     SCREENSHOTS.mkdir(parents=True, exist_ok=True)
     found: dict[str, dict[str, list[dict]]] = {name: {} for name in SIZES}
     openings: dict[str, dict[str, dict]] = {name: {} for name in SIZES}
+    images: dict[str, list[dict]] = {}
     counted = {name: 0 for name in SIZES}
     for name, size in SIZES.items():
         for entry in toc_files():
@@ -158,6 +211,8 @@ def layout(site):
                 page.screenshot(path=str(shot), full_page=True)
             unfold(page)
             equations = measure(page)
+            if name == "desktop":
+                images[entry] = [read_png(page, image) for image in page.evaluate(IMAGES)]
             counted[name] += len(equations)
             found[name][entry] = too_wide(equations)
             page.close()
@@ -165,18 +220,18 @@ def layout(site):
         wide = [describe(entry, e) for entry, es in found[name].items() for e in es]
         print(f"\n{name}: {counted[name]} display equations, {len(wide)} wider than their box")
         print("\n".join(wide))
-    return found, counted, openings
+    return found, counted, openings, images
 
 
 def test_desktop_equations_fit_their_column(layout):
-    found, counted, _ = layout
+    found, counted, _, _ = layout
     assert counted["desktop"] > 100, "too few display equations measured: is MathJax running?"
     wide = [describe(entry, e) for entry, es in found["desktop"].items() for e in es]
     assert not wide, "display equations wider than their box at 1280 px:\n" + "\n".join(wide)
 
 
 def test_phone_equations_fit_or_show_that_they_scroll(layout):
-    found, counted, _ = layout
+    found, counted, _, _ = layout
     assert counted["phone"] == counted["desktop"]
     problems = [
         describe(entry, e)
@@ -201,7 +256,7 @@ IMPORT = re.compile(r"^\s*(import|from)\s+\w", re.MULTILINE)
 
 def test_every_page_opens_with_prose_not_code(layout):
     """Text comes first after the title, and the first code shown is not the set-up's imports."""
-    _, _, openings = layout
+    _, _, openings, _ = layout
     wrong = [
         f"{name}: {entry}: first after the title: {first['kind']}: {first.get('text', '')!r}"
         for name in SIZES
@@ -215,3 +270,35 @@ def test_every_page_opens_with_prose_not_code(layout):
         if IMPORT.search(first.get("code", ""))
     ]
     assert not wrong, "pages that open with something other than text:\n" + "\n".join(wrong)
+
+
+#: The smallest readable text of a figure on the page, in CSS px.
+SMALLEST_TEXT = 9.0
+
+
+def test_figure_text_is_readable_at_desktop_width(layout):
+    """At 1280 px, every content image's smallest text is at least 9 CSS px (see text_size)."""
+    *_, images = layout
+    counted = sum(len(found) for found in images.values())
+    assert counted > 40, f"only {counted} content images found"
+    small, unknown = [], []
+    for entry, found in images.items():
+        for image in found:
+            if image["shown"] == 0:
+                unknown.append(f"{entry}: {image['src'][:60]} is not shown")
+                continue
+            size = text_size(image)
+            what = "animation frame" if image["animation"] else image["src"].split("/")[-1]
+            if size is None:
+                unknown.append(f"{entry}: {what}: its PNG does not record its text size")
+            elif size < SMALLEST_TEXT:
+                small.append(
+                    f"{entry}: {what}: smallest text {size:.1f} px "
+                    f"({image['info'][TEXT_KEY]} pt at {image['info'][DPI_KEY]} dpi, "
+                    f"{image['size'][0]} px shown at {image['shown']:.0f} px)"
+                )
+    print(f"\n{counted} content images; {len(small)} with text under {SMALLEST_TEXT} px")
+    print("\n".join(small + unknown))
+    assert not small + unknown, "figures whose text is too small to read:\n" + "\n".join(
+        small + unknown
+    )
