@@ -131,6 +131,11 @@ def _record_text_sizes() -> None:
     shell = shell_module.get_ipython() if shell_module is not None else None
     if shell is None:
         return
+    # The inline backend installs its own PNG maker when it loads (at a notebook's first
+    # figure): load it now, so that ours comes after it.
+    load_backend = getattr(plt, "_get_backend_mod", None)
+    if load_backend is not None:
+        load_backend()
     formatter = shell.display_formatter.formatters["image/png"]
     formatter.for_type(mpl.figure.Figure, _png_with_text_sizes)
 
@@ -154,9 +159,6 @@ def book_style():
         yield
     finally:
         params.update(saved)
-        # The inline backend installs its own PNG maker when it loads, at a notebook's first
-        # figure (possibly made inside this block): install ours again after it.
-        _record_text_sizes()
 
 
 # --- drawing a sketch -------------------------------------------------------------------

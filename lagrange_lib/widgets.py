@@ -26,7 +26,7 @@ from IPython.display import Image, display
 from .coordinates import tex_name
 from .errors import LagrangeError, StateError
 from .numerics import Trajectory, bind_parameters, simulate
-from .plotting import ConfigurationDrawing, book_style
+from .plotting import ConfigurationDrawing, book_style, text_metadata
 
 __all__ = ["Explorer", "explore", "slider_range", "is_angle"]
 
@@ -327,7 +327,9 @@ class Explorer:
             self._drawing.set_states(self.parameters, run.q, run.t)
         self._drawing.update(len(run.t) - 1)
         buffer = io.BytesIO()
-        self._figure.savefig(buffer, format="png", dpi=self.dpi)
+        self._figure.savefig(
+            buffer, format="png", dpi=self.dpi, metadata=text_metadata(self._figure, self.dpi)
+        )
         self.image.value = buffer.getvalue()
         self.refreshes += 1
         self.last_refresh_seconds = time.perf_counter() - start

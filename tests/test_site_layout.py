@@ -66,7 +66,7 @@ MEASURE = """() => [...document.querySelectorAll('mjx-container[display="true"]'
 # What a reader meets first below the page's title: prose, a code cell's visible code, or
 # another block (an output, a figure). Cells that show nothing (their code removed or folded,
 # no output) are passed over; a folded code cell's toggle is not code. And the first code that
-# the page shows at all (the set-up cell's imports should not be it).
+# the page shows at all, and whether it is the set-up cell's (the page's first code cell).
 OPENING = """() => {
   const title = document.querySelector('article h1');
   if (!title) return {kind: 'no title'};
@@ -76,7 +76,12 @@ OPENING = """() => {
     && (!e.checkVisibility || e.checkVisibility())
     && !(e.closest('details:not([open])') && !e.closest('summary'));
   const code = [...document.querySelectorAll('article .cell_input')].find(visible);
-  const result = found => Object.assign(found, {code: code ? code.textContent : ''});
+  // Every code cell is a div.cell, its code shown, folded or removed: the first is the set-up.
+  const setup = document.querySelector('article div.cell');
+  const result = found => Object.assign(found, {
+    code: code ? code.textContent : '',
+    setupShown: !!(code && setup && setup.contains(code)),
+  });
   for (let e = title.nextElementSibling; e; e = e.nextElementSibling) {
     if (!visible(e)) continue;
     const text = e.textContent.trim().slice(0, 60);
@@ -255,7 +260,7 @@ IMPORT = re.compile(r"^\s*(import|from)\s+\w", re.MULTILINE)
 
 
 def test_every_page_opens_with_prose_not_code(layout):
-    """Text comes first after the title, and the first code shown is not the set-up's imports."""
+    """Text comes first after the title, and the set-up cell's imports are folded away."""
     _, _, openings, _ = layout
     wrong = [
         f"{name}: {entry}: first after the title: {first['kind']}: {first.get('text', '')!r}"
@@ -264,10 +269,10 @@ def test_every_page_opens_with_prose_not_code(layout):
         if first["kind"] not in ("prose", "heading")
     ]
     wrong += [
-        f"{name}: {entry}: the first code shown imports: {first['code'][:80]!r}"
+        f"{name}: {entry}: the set-up cell's code is shown: {first['code'][:80]!r}"
         for name in SIZES
         for entry, first in openings[name].items()
-        if IMPORT.search(first.get("code", ""))
+        if first.get("setupShown") and IMPORT.search(first["code"])
     ]
     assert not wrong, "pages that open with something other than text:\n" + "\n".join(wrong)
 
