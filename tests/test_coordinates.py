@@ -56,3 +56,21 @@ def test_standard_maps_have_unit_radius_identities():
     assert sp.simplify((polar(r, phi).T * polar(r, phi))[0]) == r**2
     assert sp.simplify((cylindrical(rho, phi, z).T * cylindrical(rho, phi, z))[0]) == rho**2 + z**2
     assert sp.simplify((spherical(r, theta, phi).T * spherical(r, theta, phi))[0]) == r**2
+
+
+def test_lines_puts_one_equation_per_line_and_cuts_long_sums_between_terms():
+    from lagrange_lib import catalogue, lines
+    from lagrange_lib.coordinates import _width
+
+    pendulum = catalogue.double_pendulum()
+    shown = lines([sp.Eq(e, 0) for e in pendulum.equations], width=40)
+    rows = shown.latex_rows()
+    assert len(rows) > len(pendulum.equations)  # each equation on at least one line
+    assert sum(row.endswith("= 0") for row in rows) == len(pendulum.equations)
+    # Every term of every equation is printed once, on some line.
+    terms = [term for e in pendulum.equations for term in sp.Add.make_args(e)]
+    assert all(any(sp.latex(term) in row for row in rows) for term in terms if _width(term) <= 40)
+    latex = shown._repr_latex_()
+    assert latex.startswith(r"$\displaystyle \begin{aligned}") and latex.endswith(r"\end{aligned}$")
+    short = lines({sp.Symbol("x"): 1}, sp.Eq(sp.Symbol("y"), 2))
+    assert short.latex_rows() == ["x &= 1", "y &= 2"]

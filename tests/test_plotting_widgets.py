@@ -212,3 +212,41 @@ def test_angles_are_told_by_periodicity_not_by_name():
     assert [is_angle(s, c) for c in s.coordinates] == [False, False, False, True]
     cone = cat.particle_on_cone()
     assert [is_angle(cone, c) for c in cone.coordinates] == [False, True]  # rho is not
+
+
+def _png_text(data: bytes) -> dict:
+    import io
+
+    from PIL import Image
+
+    return {k: v for k, v in Image.open(io.BytesIO(data)).info.items() if isinstance(v, str)}
+
+
+def test_text_metadata_gives_the_smallest_drawn_text_and_the_dpi():
+    from lagrange_lib.plotting import DPI_KEY, TEXT_KEY, text_metadata
+
+    fig, ax = plt.subplots(figsize=(3, 2), dpi=90)
+    ax.set_title("title", fontsize=14)
+    ax.set_xlabel("x", fontsize=11)
+    ax.tick_params(labelsize=7.5)
+    ax.text(0.5, 0.5, "", fontsize=3)  # empty: not drawn, does not count
+    hidden = ax.text(0.2, 0.2, "hidden", fontsize=4)
+    hidden.set_visible(False)
+    assert text_metadata(fig) == {TEXT_KEY: "7.5", DPI_KEY: "90"}
+    assert text_metadata(fig, dpi=150)[DPI_KEY] == "150"
+    plt.close(fig)
+
+
+def test_animation_frames_record_their_text_size():
+    from lagrange_lib.plotting import DPI_KEY, TEXT_KEY
+
+    pendulum = cat.simple_pendulum()
+    run = pendulum.simulate({"m": 1, "l": 1, "g": 9.81}, [0.5, 0], (0, 1))
+    html = animation_html(animate(run, pendulum, frames=3, dpi=72))
+    frames = re.findall(r'frames\[\d+\] = "data:image/png;base64,([^"]+)"', html)
+    assert len(frames) == 3
+    import base64
+
+    info = _png_text(base64.b64decode(frames[0]))
+    assert info[DPI_KEY] == "72"
+    assert float(info[TEXT_KEY]) == 9  # the clock, the smallest text of the frame
