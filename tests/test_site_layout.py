@@ -286,7 +286,7 @@ def test_figure_text_is_readable_at_desktop_width(layout):
     *_, images = layout
     counted = sum(len(found) for found in images.values())
     assert counted > 40, f"only {counted} content images found"
-    small, unknown = [], []
+    small, unknown, sizes = [], [], []
     for entry, found in images.items():
         for image in found:
             if image["shown"] == 0:
@@ -294,6 +294,8 @@ def test_figure_text_is_readable_at_desktop_width(layout):
                 continue
             size = text_size(image)
             what = "animation frame" if image["animation"] else image["src"].split("/")[-1]
+            if size is not None:
+                sizes.append((size, f"{entry}: {what[:16]}"))
             if size is None:
                 unknown.append(f"{entry}: {what}: its PNG does not record its text size")
             elif size < SMALLEST_TEXT:
@@ -303,6 +305,7 @@ def test_figure_text_is_readable_at_desktop_width(layout):
                     f"{image['size'][0]} px shown at {image['shown']:.0f} px)"
                 )
     print(f"\n{counted} content images; {len(small)} with text under {SMALLEST_TEXT} px")
+    print("the smallest:", "; ".join(f"{where} {size:.1f} px" for size, where in sorted(sizes)[:8]))
     print("\n".join(small + unknown))
     assert not small + unknown, "figures whose text is too small to read:\n" + "\n".join(
         small + unknown
