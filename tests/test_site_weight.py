@@ -3,8 +3,9 @@
 Each page is opened in headless chromium and the bodies of all its responses are summed (the
 HTML, style sheets, scripts, fonts, images; the test server sends them uncompressed), after
 MathJax has typeset the page and the network is idle. Goals: a page of the book at most 1.5 MB
-in all, an interactive page (animations, explorers' recorded figures) at most 2.5 MB. The table
-of every page's weight is printed and written to _build/screenshots/page-weights.md.
+in all; an interactive page (those of book/interactive/, and any page that plays a recorded
+animation, whose frames are in its HTML) at most 2.5 MB. The table of every page's weight is
+printed and written to _build/screenshots/page-weights.md.
 """
 
 from __future__ import annotations
@@ -24,7 +25,13 @@ GOAL = {"book/interactive/": 2.5 * MB}
 DEFAULT_GOAL = 1.5 * MB
 
 
-def goal(entry: str) -> float:
+ANIMATED = 2.5 * MB
+
+
+def goal(entry: str, html: str) -> float:
+    """The page's goal: an interactive page's if it is one or plays an animation."""
+    if "lagrange-player" in html:
+        return ANIMATED
     return next((g for prefix, g in GOAL.items() if entry.startswith(prefix)), DEFAULT_GOAL)
 
 
@@ -62,8 +69,9 @@ def test_every_page_is_within_its_weight(built_site):
             kinds = weigh(b, base, f"{entry}.html")
             total = sum(kinds.values())
             rows.append((entry, total, kinds))
-            if total > goal(entry):
-                heavy.append(f"{entry}: {total / MB:.2f} MB > {goal(entry) / MB:.1f} MB {kinds}")
+            limit = goal(entry, (built_site / f"{entry}.html").read_text())
+            if total > limit:
+                heavy.append(f"{entry}: {total / MB:.2f} MB > {limit / MB:.1f} MB {kinds}")
     columns = ["html", "script", "style", "font", "image", "other"]
     table = ["| page | total MB | " + " | ".join(columns) + " (kB) |"]
     table.append("|---|---:|" + "---:|" * len(columns))

@@ -1,7 +1,7 @@
 """Accessible names and roles the themes leave out, as a local Sphinx extension.
 
 An audit of every page with axe-core (``tests/test_site_accessibility.py``, WCAG 2.1 A/AA)
-found three things that the HTML itself gets wrong; each is put right where the HTML is made,
+found four things that the HTML itself gets wrong; each is put right where the HTML is made,
 for every page, and the audit fails if one comes back.
 
 1. **The sidebar's expanders have no name.** pydata-sphinx-theme 0.16 folds each chapter's
@@ -19,6 +19,11 @@ for every page, and the audit fails if one comes back.
    ``role="list"`` and each citation ``role="doc-biblioentry"``, a role that DPUB-ARIA 1.1
    deprecates and that is not a list item (axe ``aria-required-children``, critical, and
    ``aria-deprecated-role``). Each citation becomes ``role="listitem"``.
+4. **A folded cell's toggle says one thing and is named another.** MyST-NB folds a
+   ``hide-input`` cell's code in a ``<details>`` whose ``<summary>`` shows "Show code cell
+   source" but is named "Toggle hidden content" (``aria-label``), so a speech user who says
+   what they see does not reach it (axe ``label-content-name-mismatch``, WCAG 2.5.3, serious).
+   The label goes: the summary is then named by the text it shows.
 """
 
 from __future__ import annotations
@@ -32,6 +37,7 @@ _SUMMARY = re.compile(
 )
 _HIGHLIGHT_PRE = re.compile(r'(<div class="highlight"><pre)(?![^>]*tabindex)')
 _BIBLIOENTRY = 'role="doc-biblioentry"'
+_TOGGLE_LABEL = '<summary aria-label="Toggle hidden content">'
 
 
 def _plain(html: str) -> str:
@@ -60,10 +66,16 @@ def citation_items(html: str) -> str:
     return html.replace(_BIBLIOENTRY, 'role="listitem"')
 
 
+def toggles_named_by_their_text(html: str) -> str:
+    """Let a folded cell's toggle be named by the text it shows (fix 4)."""
+    return html.replace(_TOGGLE_LABEL, "<summary>")
+
+
 def fix_page(app, pagename, templatename, context, doctree) -> None:
-    """Apply the three fixes to the page's body and to the sidebar's HTML."""
+    """Apply the four fixes to the page's body and to the sidebar's HTML."""
     if "body" in context:
-        context["body"] = citation_items(focusable_code(context["body"]))
+        body = citation_items(focusable_code(context["body"]))
+        context["body"] = toggles_named_by_their_text(body)
     generate = context.get("generate_toctree_html")
     if generate is not None and not getattr(generate, "_names_summaries", False):
 
