@@ -46,11 +46,7 @@ SOLID_FACE = re.compile(
 
 def icons_used(outdir: Path) -> set[str]:
     """The fa-* classes named in the site's pages and scripts."""
-    used: set[str] = set()
-    for path in [*outdir.rglob("*.html"), *(outdir / "_static").rglob("*.js")]:
-        if "mathjax" not in path.parts:
-            used |= set(ICON_CLASS.findall(path.read_text(errors="ignore")))
-    return used
+    return {word for word in site_words(outdir) if ICON_CLASS.fullmatch(word)}
 
 
 def trim_style(css: str, used: set[str]) -> tuple[str, set[int]]:
@@ -166,10 +162,12 @@ def trim_icons(app, exception) -> None:
     style = outdir / STYLE
     if not style.is_file():
         raise ExtensionError(f"page_weight: no {STYLE} in the built site; has the theme changed?")
-    css, points = trim_style(style.read_text(), icons_used(outdir))
+    words = site_words(outdir)
+    icons = {word for word in words if ICON_CLASS.fullmatch(word)}
+    css, points = trim_style(style.read_text(), icons)
     if not points:
         raise ExtensionError("page_weight: no Font Awesome icon found on the site's pages")
-    style.write_text(trim_unused_rules(css, site_words(outdir)))
+    style.write_text(trim_unused_rules(css, words))
     subset_font(outdir / FONTS / f"{SOLID}.ttf", outdir / FONTS / SUBSET, points)
 
 
