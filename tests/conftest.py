@@ -68,6 +68,37 @@ def built_site() -> Path:
     return html
 
 
+@pytest.fixture(scope="session")
+def site_walk(built_site):
+    """The walk of the built site at a size (tests/site_walk.py), made once per test process.
+
+    Call it with "desktop" or "phone"; a test that does carries that size's ``xdist_group``
+    (``site_walk.on`` or ``site_walk.walk_group``), so that one process makes each walk.
+    """
+    import site_walk as walks
+
+    made: dict[str, dict] = {}
+
+    def get(size: str) -> dict:
+        if size not in made:
+            made[size] = walks.walk(built_site, size)
+        return made[size]
+
+    return get
+
+
+def pytest_collection_modifyitems(items):
+    """Run a file's tests in one process, unless a test names its own group.
+
+    Under pytest-xdist's --dist=loadgroup this does what --dist=loadfile does (nbval runs a
+    notebook's cells in order, in one kernel), except for the tests of a site walk's size:
+    they share the process that has made that walk.
+    """
+    for item in items:
+        if item.get_closest_marker("xdist_group") is None:
+            item.add_marker(pytest.mark.xdist_group(item.nodeid.split("::")[0]))
+
+
 def make(target: str, lock: str, timeout: float = 1800) -> subprocess.CompletedProcess:
     """`make <target>` under an exclusive lock: test workers running at once build it once."""
     with _exclusive(ROOT / "_build" / f".{lock}.lock"):

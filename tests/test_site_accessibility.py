@@ -5,30 +5,29 @@ Two checks of the built site:
 - every content image (a figure, an animation's frame) carries alt text that is a sentence,
   not empty and not a file path or file name (read from the HTML of every page);
 - axe-core (vendored in tests/vendor/axe-core, see its README) audits every page in headless
-  chromium at 1280x800, in light and in dark mode, with the rules of WCAG 2.0 and 2.1 at
-  levels A and AA, every folded solution opened. The test prints the table of violations
-  (rule, impact, pages affected) and fails on any critical or serious one.
+  chromium at 1280x800, in light and in dark mode (switched with the theme's button), with the
+  rules of WCAG 2.0 and 2.1 at levels A and AA, every folded solution opened (the desktop walk
+  of tests/site_walk.py). The test prints the table of violations (rule, impact, pages
+  affected) and fails on any critical or serious one;
+- every animation player, at desktop and phone width, fills the column, names its controls
+  and plays.
 """
 
 from __future__ import annotations
 
 import html as html_lib
 import re
-import time
 from collections import defaultdict
 from html.parser import HTMLParser
 from pathlib import Path
 
 import pytest
-from browser import browser, serve
-from test_site_browser import all_pages, wait_for_mathjax
+from site_walk import AXE, all_pages, on, walk_group
 
 from conftest import ROOT
 
 pytestmark = pytest.mark.slow
 
-AXE = ROOT / "tests" / "vendor" / "axe-core" / "axe.min.js"
-WCAG_AA = ["wcag2a", "wcag2aa", "wcag21a", "wcag21aa"]
 GRAVE = ("critical", "serious")
 MODES = ("light", "dark")
 
@@ -81,7 +80,7 @@ def content_images(page: Path) -> list[dict]:
 
 def test_every_content_image_says_what_it_shows(built_site):
     bad, counted = [], 0
-    for path in all_pages(built_site):
+    for path in (entry + ".html" for entry in all_pages()):
         for image in content_images(built_site / path):
             counted += 1
             alt, src = image.get("alt"), image.get("src") or ""
@@ -103,36 +102,6 @@ def test_path_like_alt_is_recognised():
     assert not path_like("The pendulum's angle against time: a sine of period 2 s.", src)
 
 
-def _audit(page) -> list[dict]:
-    page.add_script_tag(path=str(AXE))
-    return page.evaluate(
-        """async (tags) => {
-          const result = await axe.run(document, {
-            runOnly: {type: "tag", values: tags}, resultTypes: ["violations"],
-            // WCAG 2.5.3 (level A), which axe 4.10 still tags as experimental
-            rules: {"label-content-name-mismatch": {enabled: true}},
-          });
-          return result.violations.map(v => ({
-            id: v.id, impact: v.impact, help: v.help,
-            nodes: v.nodes.map(n => n.target.join(" ") + " :: " + n.failureSummary),
-          }));
-        }""",
-        WCAG_AA,
-    )
-
-
-def _open_folds(page) -> None:
-    """Open every folded solution or dropdown, so that its content is audited too."""
-    toggles = page.locator(".toggle-button")
-    for i in range(toggles.count()):
-        if toggles.nth(i).is_visible():
-            toggles.nth(i).click()
-    page.evaluate(
-        "() => document.querySelectorAll('article details').forEach(d => { d.open = true; })"
-    )
-    page.wait_for_timeout(200)
-
-
 def axe_table(found: dict) -> str:
     """The violations as a table: rule, impact, pages affected in each mode."""
     rows = ["rule | impact | pages (light) | pages (dark) | nodes", "--- | --- | --- | --- | ---"]
@@ -148,49 +117,31 @@ def axe_table(found: dict) -> str:
     return "\n".join(rows)
 
 
-@pytest.fixture(scope="module")
-def site(built_site):
-    with serve(built_site) as base, browser() as b:
-        yield base, b, built_site
-
-
-def test_axe_finds_no_critical_or_serious_violation_light_and_dark(site):
-    base, b, html = site
+@walk_group("desktop")
+def test_axe_finds_no_critical_or_serious_violation_light_and_dark(site_walk):
+    pages = site_walk("desktop")
     # (rule, impact) -> mode -> page -> number of nodes
     found: dict = defaultdict(lambda: defaultdict(dict))
     details: list[str] = []
-    audited, start = 0, time.perf_counter()
-    for mode in MODES:
-        context = b.new_context(viewport={"width": 1280, "height": 800}, color_scheme=mode)
-        # The theme keeps the reader's choice in localStorage ("mode", and "theme" for the
-        # page's data-theme); set it before any script of the page runs.
-        context.add_init_script(
-            f"localStorage.setItem('mode', '{mode}'); localStorage.setItem('theme', '{mode}');"
-        )
-        for path in all_pages(html):
-            page = context.new_page()
-            page.goto(f"{base}/{path}", wait_until="load")
-            if page.locator(".math").count():
-                wait_for_mathjax(page)
-            theme = page.evaluate("() => document.documentElement.dataset.theme")
-            assert theme == mode, f"{path}: the page is in {theme!r} mode, not {mode!r}"
-            _open_folds(page)
-            for violation in _audit(page):
+    audited = 0
+    for entry, record in pages.items():
+        assert record["theme"] == "light", f"{entry} opens in {record['theme']!r} mode"
+        for mode in MODES:
+            for violation in record["axe"][mode]:
                 key = (violation["id"], violation["impact"])
-                found[key][mode][path] = len(violation["nodes"])
+                found[key][mode][entry] = len(violation["nodes"])
                 if violation["impact"] in GRAVE:
                     for node in violation["nodes"][:2]:
-                        details.append(f"{mode} {path}: {violation['id']}: {node}")
+                        details.append(f"{mode} {entry}: {violation['id']}: {node}")
             audited += 1
-            page.close()
-        context.close()
     table = axe_table(found)
     report = (
         f"axe-core {_axe_version()} on {audited} page views (1280x800, light and dark), "
-        f"WCAG 2.1 A/AA, in {time.perf_counter() - start:.0f} s:\n{table}\n"
+        f"WCAG 2.1 A/AA:\n{table}\n"
     )
     print("\n" + report)
     (ROOT / "_build" / "axe-report.txt").write_text(report + "\n" + "\n".join(details) + "\n")
+    assert audited == 2 * len(all_pages())
     grave = [key for key in found if key[1] in GRAVE]
     assert not grave, table + "\n\n" + "\n".join(details[:60])
 
@@ -200,30 +151,8 @@ def _axe_version() -> str:
     return match.group(1) if match else "?"
 
 
-PLAYER_CHECK = """(img) => {
-  const player = img.closest(".animation");
-  const column = player.parentElement.getBoundingClientRect();
-  const box = img.getBoundingClientRect();
-  const controls = [...player.querySelectorAll("button, input, select")].map(el => {
-    const r = el.getBoundingClientRect();
-    const label = el.getAttribute("aria-label") || el.getAttribute("title") || "";
-    const labelled = el.labels && el.labels.length > 0;
-    return {
-      tag: el.tagName.toLowerCase(), left: r.left, right: r.right, top: r.top,
-      name: label.trim(), labelled: labelled, text: el.textContent.trim(),
-      svg: el.querySelectorAll("svg").length,
-    };
-  });
-  return {
-    width: box.width, height: box.height, natural: img.naturalWidth, alt: img.alt,
-    column: column.width, columnLeft: column.left, columnRight: column.right,
-    controls: controls, viewport: window.innerWidth,
-  };
-}"""
-
-
 def player_problems(got: dict, where: str, phone: bool) -> list[str]:
-    """What is wrong with one animation player, as measured by PLAYER_CHECK."""
+    """What is wrong with one animation player, as measured by site_walk.PLAYER."""
     problems = []
     # Fills the column (up to the player's cap of 36rem = 576 px) and shrinks with it.
     wanted = min(got["column"], 576)
@@ -250,32 +179,16 @@ def player_problems(got: dict, where: str, phone: bool) -> list[str]:
     return problems
 
 
-@pytest.mark.parametrize("size", [(1280, 800), (390, 844)], ids=["desktop", "phone"])
-def test_animation_players_fill_the_column_and_name_their_controls(site, size):
-    base, b, html = site
+@pytest.mark.parametrize("size", [on("desktop"), on("phone")])
+def test_animation_players_fill_the_column_and_name_their_controls(site_walk, size):
     problems, players = [], 0
-    context = b.new_context(viewport={"width": size[0], "height": size[1]})
-    for path in all_pages(html):
-        if "_anim_img" not in (html / path).read_text():
-            continue
-        page = context.new_page()
-        page.goto(f"{base}/{path}", wait_until="load")
-        _open_folds(page)
-        images = page.locator("img[id^='_anim_img']")
-        for i in range(images.count()):
+    for entry, record in site_walk(size).items():
+        for i, got in enumerate(record["players"]):
             players += 1
-            img = images.nth(i)
-            img.scroll_into_view_if_needed()
-            where = f"{path} #{i} at {size[0]}px"
-            problems += player_problems(img.evaluate(PLAYER_CHECK), where, size[0] < 500)
-            before = img.get_attribute("src")
-            player = img.locator("xpath=ancestor::div[contains(@class,'animation')][1]")
-            player.locator("button[title='Play']").first.click()
-            page.wait_for_timeout(600)
-            if img.get_attribute("src") == before:
+            where = f"{entry} #{i} at {size}"
+            problems += player_problems(got, where, size == "phone")
+            if not got["plays"]:
                 problems.append(f"{where}: does not play")
-        page.close()
-    context.close()
-    print(f"\n{players} animation players checked at {size[0]}x{size[1]}")
+    print(f"\n{players} animation players checked at {size}")
     assert players >= 10, f"only {players} animation players found"
     assert not problems, "\n".join(problems)

@@ -1,114 +1,47 @@
 """The website in a real browser: every page loads offline, typesets, and works.
 
-Each page of the built site is visited in headless chromium: no console error, no failed
-request, no request to another host, MathJax output present and free of errors, every
-solution dropdown opens, every animation plays, every internal link resolves. A few key
-pages are saved as screenshots in _build/screenshots/ for a person to look at.
+Each page of the built site is visited in headless chromium (the desktop walk of
+tests/site_walk.py): no console error, no failed request, no request to another host, MathJax
+output present and free of errors, every solution dropdown folded until its button opens it.
+Every internal link resolves (read from the HTML). The animation players are played in
+test_site_accessibility; screenshots of the key pages are in _build/screenshots/.
 """
 
 from __future__ import annotations
 
 import re
-import time
-from pathlib import Path
-from urllib.parse import urldefrag, urlparse
+from urllib.parse import urldefrag
 
 import pytest
-from browser import browser, serve
-
-from conftest import ROOT
-from test_book_structure import toc_files
+from site_walk import all_pages, walk_group
 
 pytestmark = pytest.mark.slow
 
-SCREENSHOTS = ROOT / "_build" / "screenshots"
-KEY_PAGES = ["book/intro", "book/coordinates", "book/errata", "book/api"]
-STATS: dict = {}
 
-
-@pytest.fixture(scope="module")
-def site(built_site):
-    with serve(built_site) as base, browser() as b:
-        yield base, b, built_site
-
-
-def visit(b, base: str, path: str):
-    """Open a page and record what happened: console errors, failed and external requests."""
-    page = b.new_page(viewport={"width": 1280, "height": 900})
-    events = {"console": [], "failed": [], "external": [], "requests": 0}
-
-    def on_request(request):
-        events["requests"] += 1
-        host = urlparse(request.url).hostname
-        if request.url.startswith(("data:", "blob:", "about:")):
-            return
-        if host not in ("127.0.0.1", "localhost"):
-            events["external"].append(request.url)
-
-    page.on("request", on_request)
-    page.on("requestfailed", lambda r: events["failed"].append(f"{r.url} ({r.failure})"))
-    page.on(
-        "response",
-        lambda r: (
-            events["failed"].append(f"{r.url} (HTTP {r.status})") if r.status >= 400 else None
-        ),
-    )
-    page.on("console", lambda m: events["console"].append(m.text) if m.type == "error" else None)
-    page.on("pageerror", lambda e: events["console"].append(str(e)))
-    page.goto(f"{base}/{path}", wait_until="load")
-    page.wait_for_load_state("networkidle")
-    return page, events
-
-
-def wait_for_mathjax(page):
-    """Wait until MathJax has loaded and finished typesetting the page."""
-    page.wait_for_function(
-        "() => window.MathJax && MathJax.startup && MathJax.startup.promise", timeout=30_000
-    )
-    page.evaluate("async () => { await MathJax.startup.promise; }")
-
-
-def all_pages(html: Path) -> list[str]:
-    return [e + ".html" for e in toc_files()] + ["genindex.html", "search.html"]
-
-
-def test_every_page_loads_offline_and_typesets(site):
-    base, b, html = site
-    SCREENSHOTS.mkdir(parents=True, exist_ok=True)
-    problems, visited, requests = [], 0, 0
-    start = time.perf_counter()
-    for path in all_pages(html):
-        page, events = visit(b, base, path)
-        visited += 1
-        has_math = page.locator(".math").count() > 0
-        if has_math:
-            wait_for_mathjax(page)
-            if page.locator("mjx-merror, .MathJax_Error").count():
-                problems.append(f"{path}: MathJax reports errors")
-            if page.locator("mjx-container").count() == 0:
-                problems.append(f"{path}: no typeset math")
-        requests += events["requests"]
+@walk_group("desktop")
+def test_every_page_loads_offline_and_typesets(site_walk):
+    pages = site_walk("desktop")
+    problems, requests = [], 0
+    for entry, record in pages.items():
+        math = record["math"]
+        if math["source"] and not math["typeset"]:
+            problems.append(f"{entry}: no typeset math")
+        if math["errors"]:
+            problems.append(f"{entry}: MathJax reports {math['errors']} errors")
+        requests += record["requests"]
         for kind in ("console", "failed", "external"):
-            for item in events[kind]:
-                problems.append(f"{path}: {kind}: {item}")
-        entry = path.removesuffix(".html")
-        if entry in KEY_PAGES:
-            page.screenshot(
-                path=str(SCREENSHOTS / (entry.replace("/", "_") + ".png")), full_page=True
-            )
-        page.close()
-    STATS.update(pages=visited, requests=requests, seconds=time.perf_counter() - start)
-    print(f"\nvisited {visited} pages, {requests} requests checked in {STATS['seconds']:.1f} s")
+            for item in record[kind]:
+                problems.append(f"{entry}: {kind}: {item}")
+    print(f"\nvisited {len(pages)} pages, {requests} requests checked")
+    assert len(pages) == len(all_pages()) and requests > 10 * len(pages)
     assert not problems, "\n".join(problems)
-    for entry in KEY_PAGES:
-        assert (SCREENSHOTS / (entry.replace("/", "_") + ".png")).stat().st_size > 10_000
 
 
-def test_every_internal_link_resolves(site):
-    base, b, html = site
+def test_every_internal_link_resolves(built_site):
+    html = built_site
     broken = []
     anchors_cache: dict = {}
-    for path in all_pages(html):
+    for path in (entry + ".html" for entry in all_pages()):
         source = (html / path).read_text()
         for href in re.findall(r'<a[^>]+href="([^"]+)"', source):
             if href.startswith(("http://", "https://", "mailto:", "javascript:")):
@@ -132,54 +65,12 @@ def test_every_internal_link_resolves(site):
     assert not broken, "\n".join(broken[:50])
 
 
-def test_solution_dropdowns_open(site):
-    base, b, html = site
-    opened = 0
-    for path in all_pages(html):
-        if "solution" not in (html / path).read_text():
-            continue
-        page, _ = visit(b, base, path)
-        toggles = page.locator(".solution.dropdown button.toggle-button, .solution .toggle-button")
-        for i in range(toggles.count()):
-            button = toggles.nth(i)
-            admonition = button.locator("xpath=ancestor::div[contains(@class,'solution')][1]")
-            body = admonition.locator("> :not(.admonition-title)").first
-            assert not body.is_visible(), f"{path}: solution {i} is not folded"
-            button.click()
-            body.wait_for(state="visible", timeout=5_000)
-            opened += 1
-        page.close()
-    STATS["dropdowns"] = opened
-    assert opened >= 1
-
-
-def test_animations_play(site):
-    base, b, html = site
-    played = 0
-    for path in all_pages(html):
-        if (
-            "anim-state" not in (html / path).read_text()
-            and "_anim_img" not in (html / path).read_text()
-        ):
-            continue
-        page, _ = visit(b, base, path)
-        # Animations inside a folded solution are shown by opening it.
-        toggles = page.locator(".toggle-button")
-        for i in range(toggles.count()):
-            if toggles.nth(i).is_visible():
-                toggles.nth(i).click()
-        images = page.locator("img[id^='_anim_img']")
-        for i in range(images.count()):
-            img = images.nth(i)
-            img.scroll_into_view_if_needed()
-            before = img.get_attribute("src")
-            container = img.locator("xpath=ancestor::div[contains(@class,'animation')][1]")
-            container.locator("button[title='Play']").first.click()
-            page.wait_for_timeout(800)
-            after = img.get_attribute("src")
-            assert after != before, f"{path}: animation {i} did not move"
-            played += 1
-        page.close()
-    STATS["animations"] = played
-    # The count is reported; pages with animations arrive with the applications.
-    print(f"\n{played} animations played")
+@walk_group("desktop")
+def test_solution_dropdowns_open(site_walk):
+    """Each solution is folded when the page opens, and its button unfolds it."""
+    pages = site_walk("desktop")
+    problems = [f"{entry}: {p}" for entry, record in pages.items() for p in record["dropdowns"]]
+    boxes = sum(len(record["solutions"]) for record in pages.values())
+    print(f"\n{boxes} solution dropdowns opened")
+    assert boxes >= 40
+    assert not problems, "\n".join(problems)

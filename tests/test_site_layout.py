@@ -1,155 +1,35 @@
 """The page layout in a real browser, at a desktop and at a phone width: equations and set-up.
 
 Every page of the table of contents is opened at 1280×800 and at 390×844 (light mode), with
-every folded solution opened, so that what a reader can unfold is measured too.
+every folded solution opened, so that what a reader can unfold is measured too (the walks of
+tests/site_walk.py).
 
 - A display equation (MathJax's ``mjx-container[display="true"]``, in the text or in a cell's
   sympy output) must fit its box. At the phone width one that cannot fit may scroll, but then it
   carries the visible scroll cue of book/_static/custom.css (a fading shadow at the clipped
   edge), not only a scrollbar; on the desktop none may be wider than its box at all.
 - The first thing a reader sees after a page's title is prose, not a code cell.
+- A figure's smallest text is at least 9 CSS px at the desktop width.
 
-A few pages are saved at both sizes in _build/screenshots/layout/ for a person to look at.
+The key pages are saved at both sizes, in light and dark mode, in _build/screenshots/ for a
+person to look at.
 """
 
 from __future__ import annotations
 
-import base64
-import io
 import re
 
 import pytest
-from browser import browser, serve
+from site_walk import SCREENSHOTS, SHOTS, on, walk_group
 
 from lagrange_lib.plotting import DPI_KEY, TEXT_KEY
 
-from conftest import ROOT
 from test_book_structure import toc_files
 
 pytestmark = pytest.mark.slow
 
-SCREENSHOTS = ROOT / "_build" / "screenshots" / "layout"
-SCREENSHOT_PAGES = [
-    "book/coordinates",
-    "book/metric_tensor",
-    "book/constraints",
-    "book/applications/atwood",
-    "book/interactive/hoop",
-]
-SIZES = {"desktop": (1280, 800), "phone": (390, 844)}
 #: Sub-pixel rounding of the layout engine.
 SLACK = 1.0
-
-# Every display equation: how wide its typeset content is, how wide the box that holds it is,
-# whether it stays inside the page's column, and whether it carries the scroll cue.
-MEASURE = """() => [...document.querySelectorAll('mjx-container[display="true"]')].map(c => {
-  const block = c.closest('.math') || c.parentElement;
-  const number = block.querySelector('.eqno');
-  const style = getComputedStyle(c);
-  const column = c.closest('article') || document.body;
-  return {
-    label: number ? number.textContent.replace('#', '').trim() : '',
-    id: block.id || '',
-    output: !!c.closest('.cell_output'),
-    text: (c.querySelector('mjx-assistive-mml, math') || c).textContent.slice(0, 60),
-    content: c.scrollWidth,
-    box: c.clientWidth,
-    right: c.getBoundingClientRect().right,
-    blockRight: block.getBoundingClientRect().right,
-    columnRight: column.getBoundingClientRect().right,
-    cue: c.classList.contains('math-scrolls') && style.overflowX === 'auto'
-      && style.backgroundImage !== 'none',
-  };
-})"""
-
-
-# What a reader meets first below the page's title: prose, a code cell's visible code, or
-# another block (an output, a figure). Cells that show nothing (their code removed or folded,
-# no output) are passed over; a folded code cell's toggle is not code. And the first code that
-# the page shows at all, and whether it is the set-up cell's (the page's first code cell).
-OPENING = """() => {
-  const title = document.querySelector('article h1');
-  if (!title) return {kind: 'no title'};
-  // A closed <details> keeps its content laid out (content-visibility), so ask the browser
-  // whether an element is shown, and look for a closed fold around it too.
-  const visible = e => e.offsetHeight > 0 && getComputedStyle(e).visibility !== 'hidden'
-    && (!e.checkVisibility || e.checkVisibility())
-    && !(e.closest('details:not([open])') && !e.closest('summary'));
-  const code = [...document.querySelectorAll('article .cell_input')].find(visible);
-  // Every code cell is a div.cell, its code shown, folded or removed: the first is the set-up.
-  const setup = document.querySelector('article div.cell');
-  const result = found => Object.assign(found, {
-    code: code ? code.textContent : '',
-    setupShown: !!(code && setup && setup.contains(code)),
-  });
-  for (let e = title.nextElementSibling; e; e = e.nextElementSibling) {
-    if (!visible(e)) continue;
-    const text = e.textContent.trim().slice(0, 60);
-    if (e.matches('div.cell')) {
-      const shown = [...e.querySelectorAll('.cell_input')].some(i => visible(i));
-      if (shown) return result({kind: 'code', text});
-      const output = [...e.querySelectorAll('.cell_output')].some(o => visible(o));
-      if (output) return result({kind: 'output', text});
-      continue;
-    }
-    const prose = 'p, ul, ol, dl, blockquote, .admonition, .epigraph';
-    if (e.matches(prose)) return result({kind: 'prose', text});
-    if (e.matches('section')) return result({kind: 'heading', text});
-    return result({kind: e.tagName.toLowerCase(), text});
-  }
-  return result({kind: 'nothing'});
-}"""
-
-
-# Every content image of the page (cell outputs, figures, an animation's current frame): where
-# its PNG is, its natural width and the width it is shown at.
-IMAGES = """() => [...document.querySelectorAll('article img')].map(img => ({
-  src: img.getAttribute('src'),
-  url: img.src,
-  natural: img.naturalWidth,
-  shown: img.getBoundingClientRect().width,
-  animation: img.id.startsWith('_anim_img'),
-}))"""
-
-
-def open_page(b, base: str, entry: str, size: tuple[int, int]):
-    """A page at one viewport, light mode, typeset, as a reader first sees it."""
-    page = b.new_page(viewport={"width": size[0], "height": size[1]}, color_scheme="light")
-    page.add_init_script(
-        "localStorage.setItem('theme', 'light'); localStorage.setItem('mode', 'light');"
-    )
-    page.goto(f"{base}/{entry}.html", wait_until="load")
-    page.wait_for_load_state("networkidle")
-    if page.locator(".math").count():
-        page.wait_for_function(
-            "() => window.MathJax && MathJax.startup && MathJax.startup.promise", timeout=30_000
-        )
-        page.evaluate("async () => { await MathJax.startup.promise; }")
-    return page
-
-
-def unfold(page):
-    """Open every folded solution and every folded block, so that what they hold is measured."""
-    toggles = page.locator(".toggle-button")
-    for i in range(toggles.count()):
-        if toggles.nth(i).is_visible() and toggles.nth(i).get_attribute("aria-expanded") != "true":
-            toggles.nth(i).click()
-    page.evaluate("() => document.querySelectorAll('details').forEach(d => { d.open = true; })")
-    page.wait_for_timeout(300)  # the scroll cue is set when a box changes size
-
-
-def read_png(page, image: dict) -> dict:
-    """The image's PNG text chunks and resolution, read from the file the page shows."""
-    from PIL import Image
-
-    if image["url"].startswith("data:"):
-        data = base64.b64decode(image["url"].split(",", 1)[1])
-    else:
-        data = page.request.get(image["url"]).body()
-    png = Image.open(io.BytesIO(data))
-    image.update(size=png.size, info={k: v for k, v in png.info.items() if isinstance(v, str)})
-    image["dpi"] = png.info.get("dpi", (None,))[0]
-    return image
 
 
 def text_size(image: dict) -> float | None:
@@ -171,10 +51,6 @@ def text_size(image: dict) -> float | None:
     return float(info[TEXT_KEY]) * dpi / 72 * image["shown"] / image["size"][0]
 
 
-def measure(page) -> list[dict]:
-    return page.evaluate(MEASURE)
-
-
 def too_wide(equations: list[dict]) -> list[dict]:
     """The equations whose content is wider than their box, or that stick out of the column."""
     return [
@@ -192,55 +68,37 @@ def describe(entry: str, e: dict) -> str:
     return f"{entry}: {where}: {e['content']} px in a {e['box']} px box{cue}: {e['text']!r}"
 
 
-@pytest.fixture(scope="module")
-def site(built_site):
-    with serve(built_site) as base, browser() as b:
-        yield base, b
+def chapter_pages(walk: dict) -> dict:
+    """The walk's records of the pages of the table of contents."""
+    return {entry: walk[entry] for entry in toc_files()}
 
 
-@pytest.fixture(scope="module")
-def layout(site):
-    """Every page at both sizes: the wide equations, and a screenshot of the chosen pages."""
-    base, b = site
-    SCREENSHOTS.mkdir(parents=True, exist_ok=True)
-    found: dict[str, dict[str, list[dict]]] = {name: {} for name in SIZES}
-    openings: dict[str, dict[str, dict]] = {name: {} for name in SIZES}
-    images: dict[str, list[dict]] = {}
-    counted = {name: 0 for name in SIZES}
-    for name, size in SIZES.items():
-        for entry in toc_files():
-            page = open_page(b, base, entry, size)
-            openings[name][entry] = page.evaluate(OPENING)
-            if entry in SCREENSHOT_PAGES:
-                shot = SCREENSHOTS / f"{entry.split('/')[-1]}-{size[0]}.png"
-                page.screenshot(path=str(shot), full_page=True)
-            unfold(page)
-            equations = measure(page)
-            if name == "desktop":
-                images[entry] = [read_png(page, image) for image in page.evaluate(IMAGES)]
-            counted[name] += len(equations)
-            found[name][entry] = too_wide(equations)
-            page.close()
-    for name in SIZES:
-        wide = [describe(entry, e) for entry, es in found[name].items() for e in es]
-        print(f"\n{name}: {counted[name]} display equations, {len(wide)} wider than their box")
-        print("\n".join(wide))
-    return found, counted, openings, images
+def wide_equations(walk: dict) -> tuple[int, dict[str, list[dict]]]:
+    """How many display equations the pages have, and those too wide, by page."""
+    pages = chapter_pages(walk)
+    counted = sum(len(record["equations"]) for record in pages.values())
+    found = {entry: too_wide(record["equations"]) for entry, record in pages.items()}
+    wide = [describe(entry, e) for entry, es in found.items() for e in es]
+    print(f"\n{counted} display equations, {len(wide)} wider than their box")
+    print("\n".join(wide))
+    return counted, found
 
 
-def test_desktop_equations_fit_their_column(layout):
-    found, counted, _, _ = layout
-    assert counted["desktop"] > 100, "too few display equations measured: is MathJax running?"
-    wide = [describe(entry, e) for entry, es in found["desktop"].items() for e in es]
+@walk_group("desktop")
+def test_desktop_equations_fit_their_column(site_walk):
+    counted, found = wide_equations(site_walk("desktop"))
+    assert counted > 100, "too few display equations measured: is MathJax running?"
+    wide = [describe(entry, e) for entry, es in found.items() for e in es]
     assert not wide, "display equations wider than their box at 1280 px:\n" + "\n".join(wide)
 
 
-def test_phone_equations_fit_or_show_that_they_scroll(layout):
-    found, counted, _, _ = layout
-    assert counted["phone"] == counted["desktop"]
+@walk_group("phone")
+def test_phone_equations_fit_or_show_that_they_scroll(site_walk):
+    counted, found = wide_equations(site_walk("phone"))
+    assert counted > 100, "too few display equations measured: is MathJax running?"
     problems = [
         describe(entry, e)
-        for entry, es in found["phone"].items()
+        for entry, es in found.items()
         for e in es
         if not e["cue"] or e["right"] > e["columnRight"] + SLACK
     ]
@@ -249,29 +107,32 @@ def test_phone_equations_fit_or_show_that_they_scroll(layout):
     )
 
 
-def test_screenshots_saved(layout):
-    for entry in SCREENSHOT_PAGES:
-        for width, _ in SIZES.values():
-            shot = SCREENSHOTS / f"{entry.split('/')[-1]}-{width}.png"
+@pytest.mark.parametrize("size", [on("desktop"), on("phone")])
+def test_screenshots_of_the_key_pages(site_walk, size):
+    """The key pages in light and dark mode, in _build/screenshots/{desktop,phone}/."""
+    site_walk(size)
+    for entry in SHOTS:
+        for mode in ("light", "dark"):
+            shot = SCREENSHOTS / size / f"{entry.replace('/', '_')}-{mode}.png"
             assert shot.stat().st_size > 10_000, shot
 
 
 IMPORT = re.compile(r"^\s*(import|from)\s+\w", re.MULTILINE)
 
 
-def test_every_page_opens_with_prose_not_code(layout):
+@pytest.mark.parametrize("size", [on("desktop"), on("phone")])
+def test_every_page_opens_with_prose_not_code(site_walk, size):
     """Text comes first after the title, and the set-up cell's imports are folded away."""
-    _, _, openings, _ = layout
+    pages = chapter_pages(site_walk(size))
+    openings = {entry: record["opening"] for entry, record in pages.items()}
     wrong = [
-        f"{name}: {entry}: first after the title: {first['kind']}: {first.get('text', '')!r}"
-        for name in SIZES
-        for entry, first in openings[name].items()
+        f"{entry}: first after the title: {first['kind']}: {first.get('text', '')!r}"
+        for entry, first in openings.items()
         if first["kind"] not in ("prose", "heading")
     ]
     wrong += [
-        f"{name}: {entry}: the set-up cell's code is shown: {first['code'][:80]!r}"
-        for name in SIZES
-        for entry, first in openings[name].items()
+        f"{entry}: the set-up cell's code is shown: {first['code'][:80]!r}"
+        for entry, first in openings.items()
         if first.get("setupShown") and IMPORT.search(first["code"])
     ]
     assert not wrong, "pages that open with something other than text:\n" + "\n".join(wrong)
@@ -281,9 +142,11 @@ def test_every_page_opens_with_prose_not_code(layout):
 SMALLEST_TEXT = 9.0
 
 
-def test_figure_text_is_readable_at_desktop_width(layout):
+@walk_group("desktop")
+def test_figure_text_is_readable_at_desktop_width(site_walk):
     """At 1280 px, every content image's smallest text is at least 9 CSS px (see text_size)."""
-    *_, images = layout
+    pages = chapter_pages(site_walk("desktop"))
+    images = {entry: record["images"] for entry, record in pages.items()}
     counted = sum(len(found) for found in images.values())
     assert counted > 40, f"only {counted} content images found"
     small, unknown, sizes = [], [], []

@@ -127,45 +127,36 @@ def test_one_search_box(site, size):
     page.close()
 
 
-SHOTS = [
-    "book/intro",
-    "book/coordinates",
-    "book/metric_tensor",
-    "book/constraints",
-    "book/applications/atwood",
-    "book/applications/exercises_cart",
-    "book/interactive/double_pendulum",
-    "book/interactive/hoop",
-    "book/errata",
-]
+def test_the_colour_mode_a_reader_chooses_holds_on_the_next_page(site):
+    """Dark mode chosen with the theme's button stays on when a link leads to another page."""
+    from site_walk import switch_mode
+
+    base, b = site
+    page, errors = open_page(b, base, PAGES[0], DESKTOP)
+    assert page.evaluate("document.documentElement.dataset.theme") == "light"
+    switch_mode(page, "dark")
+    with page.expect_navigation():
+        page.locator("a.reference.internal[href*='lagrange_equations']").first.click()
+    assert page.url.endswith("lagrange_equations.html")
+    assert page.evaluate("document.documentElement.dataset.theme") == "dark"
+    assert not errors, errors
+    page.close()
 
 
 @pytest.mark.parametrize("size", [PHONE, DESKTOP], ids=["phone", "desktop"])
-def test_screenshots_of_the_key_pages(site, size):
-    """Screenshots for a person to look at, in _build/screenshots/{phone,desktop}/.
+def test_screenshot_of_the_menu_opened(site, size):
+    """☰ pressed on a chapter page, saved as _build/screenshots/{phone,desktop}/menu-open.png.
 
-    Each key page in light and in dark mode, and the chapter list opened by ☰.
+    The key pages themselves are saved by the site walk (tests/site_walk.py).
     """
     from conftest import ROOT
 
     base, b = site
-    kind = "phone" if size == PHONE else "desktop"
-    folder = ROOT / "_build" / "screenshots" / kind
+    folder = ROOT / "_build" / "screenshots" / ("phone" if size == PHONE else "desktop")
     folder.mkdir(parents=True, exist_ok=True)
-    for entry in SHOTS:
-        for mode in ("light", "dark"):
-            page = b.new_page(viewport={"width": size[0], "height": size[1]})
-            page.add_init_script(f"localStorage.setItem('mode', '{mode}');")
-            page.goto(f"{base}/{entry}.html", wait_until="networkidle")
-            page.evaluate("async () => { if (window.MathJax) await MathJax.startup.promise; }")
-            assert page.evaluate("document.documentElement.dataset.theme") == mode
-            name = entry.replace("/", "_")
-            page.screenshot(path=str(folder / f"{name}-{mode}.png"), full_page=True)
-            page.close()
-    page, _ = open_page(b, base, "book/coordinates.html", size)
+    page, errors = open_page(b, base, "book/coordinates.html", size)
     page.locator("button.primary-toggle").click()
     page.wait_for_timeout(400)
     page.screenshot(path=str(folder / "menu-open.png"))
     page.close()
-    shots = sorted(folder.glob("*.png"))
-    assert len(shots) >= 2 * len(SHOTS) + 1 and all(p.stat().st_size > 10_000 for p in shots)
+    assert (folder / "menu-open.png").stat().st_size > 10_000 and not errors, errors

@@ -2,9 +2,10 @@
 
 Each page is opened in headless chromium and the bodies of all its responses are summed (the
 HTML, style sheets, scripts, fonts, images; the test server sends them uncompressed), after
-MathJax has typeset the page and the network is idle. Goals: a page of the book at most 1.5 MB
-in all; an interactive page (those of book/interactive/, and any page that plays a recorded
-animation, whose frames are in its HTML) at most 2.5 MB. The table of every page's weight is
+MathJax has typeset the page and the network is idle (the desktop walk of tests/site_walk.py).
+Goals: a page of the book at most 1.5 MB in all; an interactive page (those of
+book/interactive/, and any page that plays a recorded animation, whose frames are in its HTML)
+at most 2.5 MB. The table of every page's weight is
 printed and written to _build/screenshots/page-weights.md.
 """
 
@@ -14,6 +15,7 @@ from pathlib import Path
 
 import pytest
 from browser import browser, serve
+from site_walk import walk_group
 
 from conftest import ROOT
 from test_book_structure import toc_files
@@ -21,57 +23,27 @@ from test_book_structure import toc_files
 pytestmark = pytest.mark.slow
 
 MB = 1e6
-GOAL = {"book/interactive/": 2.5 * MB}
+INTERACTIVE_GOAL = 2.5 * MB
 DEFAULT_GOAL = 1.5 * MB
-
-
-ANIMATED = 2.5 * MB
 
 
 def goal(entry: str, html: str) -> float:
     """The page's goal: an interactive page's if it is one or plays an animation."""
-    if "lagrange-player" in html:
-        return ANIMATED
-    return next((g for prefix, g in GOAL.items() if entry.startswith(prefix)), DEFAULT_GOAL)
+    interactive = entry.startswith("book/interactive/") or "lagrange-player" in html
+    return INTERACTIVE_GOAL if interactive else DEFAULT_GOAL
 
 
-def weigh(b, base: str, path: str) -> dict:
-    """Bytes loaded by one page, by kind (html, script, style, font, image, other)."""
-    page = b.new_page(viewport={"width": 1280, "height": 800})
-    responses = []
-    page.on("response", lambda response: responses.append(response))
-    page.goto(f"{base}/{path}", wait_until="load")
-    page.wait_for_function(
-        "() => !window.MathJax || (MathJax.startup && MathJax.startup.promise)", timeout=30_000
-    )
-    page.evaluate("async () => { if (window.MathJax) await MathJax.startup.promise; }")
-    page.wait_for_load_state("networkidle")
-    kinds: dict = {}
-    for response in responses:
-        if response.status >= 300 or response.url.startswith("data:"):
-            continue
-        kind = {
-            "document": "html",
-            "script": "script",
-            "stylesheet": "style",
-            "font": "font",
-            "image": "image",
-        }.get(response.request.resource_type, "other")
-        kinds[kind] = kinds.get(kind, 0) + len(response.body())
-    page.close()
-    return kinds
-
-
-def test_every_page_is_within_its_weight(built_site):
+@walk_group("desktop")
+def test_every_page_is_within_its_weight(built_site, site_walk):
+    walk = site_walk("desktop")
     rows, heavy = [], []
-    with serve(built_site) as base, browser() as b:
-        for entry in toc_files():
-            kinds = weigh(b, base, f"{entry}.html")
-            total = sum(kinds.values())
-            rows.append((entry, total, kinds))
-            limit = goal(entry, (built_site / f"{entry}.html").read_text())
-            if total > limit:
-                heavy.append(f"{entry}: {total / MB:.2f} MB > {limit / MB:.1f} MB {kinds}")
+    for entry in toc_files():
+        kinds = walk[entry]["weights"]
+        total = sum(kinds.values())
+        rows.append((entry, total, kinds))
+        limit = goal(entry, (built_site / f"{entry}.html").read_text())
+        if total > limit:
+            heavy.append(f"{entry}: {total / MB:.2f} MB > {limit / MB:.1f} MB {kinds}")
     columns = ["html", "script", "style", "font", "image", "other"]
     table = ["| page | total MB | " + " | ".join(columns) + " (kB) |"]
     table.append("|---|---:|" + "---:|" * len(columns))
@@ -82,7 +54,7 @@ def test_every_page_is_within_its_weight(built_site):
     print("\n" + report)
     (ROOT / "_build" / "screenshots").mkdir(parents=True, exist_ok=True)
     (ROOT / "_build" / "screenshots" / "page-weights.md").write_text(report + "\n")
-    assert len(rows) == len(toc_files())
+    assert len(rows) == len(toc_files()) and all(total > 100_000 for _, total, _ in rows)
     assert not heavy, "\n".join(heavy)
 
 
