@@ -107,9 +107,9 @@ sphinx:
     # MathJax is vendored (book/_static/mathjax): the site loads nothing from other hosts.
     html_static_path: ["book/_static"]
     html_css_files: ["custom.css"]
-    # scroll-focus.js: a code block that scrolls takes keyboard focus; math-scroll.js marks the
-    # display equations that scroll sideways, for the cue in custom.css.
-    html_js_files: ["scroll-focus.js", "math-scroll.js"]
+    # scrolling.js: a code block that scrolls takes keyboard focus, and a display equation that
+    # scrolls sideways is marked for the cue in custom.css.
+    html_js_files: ["scrolling.js"]
     # book/_templates: the theme's page without its Font Awesome script (layout.html), and two
     # of its components with accessible names (see each file's comment).
     templates_path: ["book/_templates"]

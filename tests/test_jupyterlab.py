@@ -28,7 +28,6 @@ from conftest import BIN, BOOK
 pytestmark = pytest.mark.slow
 
 NOTEBOOKS = sorted(p.name for p in (BOOK / "interactive").glob("*.ipynb"))
-STATS = {"notebooks": 0, "slider_moves": 0}
 
 
 @pytest.fixture(scope="module")
@@ -169,7 +168,6 @@ def test_notebook_runs_and_its_slider_redraws_the_figure(lab, name):
             arg=before,
             timeout=30_000,
         )
-        STATS["slider_moves"] += 1
         # The recorded animation's player (lagrange_lib.plotting) plays in JupyterLab too.
         frame = page.locator(".jp-Notebook:visible img[id^='_anim_img']").first
         frame.wait_for(timeout=30_000)
@@ -182,7 +180,6 @@ def test_notebook_runs_and_its_slider_redraws_the_figure(lab, name):
             arg=[frame.element_handle(), still],
             timeout=10_000,
         )
-        STATS["notebooks"] += 1
         assert not errors, f"{name}: page errors {errors}"
     finally:
         page.close()

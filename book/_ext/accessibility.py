@@ -14,7 +14,7 @@ for every page, and the audit fails if one comes back.
    keyboard user's reach (axe ``scrollable-region-focusable``, serious). Every highlighted
    block's ``<pre>`` gets ``tabindex="0"`` here. The theme's script then sets each block's
    tab stop once, at load, from whether it scrolls, so a block in a folded solution (no width
-   yet) loses it; ``book/_static/scroll-focus.js`` gives it back when the block is unfolded.
+   yet) loses it; ``book/_static/scrolling.js`` gives it back when the block is unfolded.
 3. **The bibliography's list has no items.** docutils marks the citation list
    ``role="list"`` and each citation ``role="doc-biblioentry"``, a role that DPUB-ARIA 1.1
    deprecates and that is not a list item (axe ``aria-required-children``, critical, and
