@@ -522,32 +522,48 @@ _PLAYER_JS = """
 })();
 """
 
-_FRAME = re.compile(r'frames\[(\d+)\] = "(data:image/[a-z]+;base64,[^"]*)"')
 
+def _palette_png(image, metadata: dict[str, str], colors: int = 32) -> str:
+    """A frame encoded as an indexed PNG data URI that carries its text record.
 
-def _palette_png(uri: str, colors: int = 32) -> str:
-    """A frame re-encoded as an indexed PNG.
-
-    A line drawing needs few colours: a quarter of the bytes of matplotlib's full-colour frame.
+    A line drawing needs few colours: a quarter of the bytes of a full-colour frame. The
+    record is :func:`text_metadata`'s, so that a page can tell how large the frame's text is.
     """
-    import base64
-    import io
-
     from PIL import Image
     from PIL.PngImagePlugin import PngInfo
 
-    data = uri.split(",", 1)[1]
-    original = Image.open(io.BytesIO(base64.b64decode(data)))
-    record = PngInfo()  # the frame's text record (text_metadata) survives the re-encoding
-    for key, value in original.info.items():
-        if isinstance(key, str) and isinstance(value, str):
-            record.add_text(key, value)
-    indexed = original.convert("RGB").quantize(
+    record = PngInfo()
+    for key, value in metadata.items():
+        record.add_text(key, value)
+    indexed = image.convert("RGB").quantize(
         colors=colors, method=Image.Quantize.MEDIANCUT, dither=Image.Dither.NONE
     )
     buffer = io.BytesIO()
     indexed.save(buffer, format="png", optimize=True, pnginfo=record)
     return "data:image/png;base64," + base64.b64encode(buffer.getvalue()).decode("ascii")
+
+
+def _frames(anim) -> list[str]:
+    """Every frame of an animation made by :func:`animate`, as indexed PNG data URIs.
+
+    Each frame is drawn once by the figure's Agg canvas at the figure's dpi (what
+    ``FuncAnimation.save`` does, without its second, layout-only pass and its full-colour PNG
+    that would only be re-encoded here).
+    """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from PIL import Image
+
+    fig = anim._fig
+    canvas = fig.canvas if isinstance(fig.canvas, FigureCanvasAgg) else FigureCanvasAgg(fig)
+    metadata = text_metadata(fig)
+    frames = []
+    for i in range(anim._lagrange_frames):
+        anim._func(i)  # FuncAnimation's own frame function moves the sketch to frame i
+        canvas.draw()
+        width, height = canvas.get_width_height()
+        image = Image.frombuffer("RGBA", (width, height), canvas.buffer_rgba(), "raw", "RGBA", 0, 1)
+        frames.append(_palette_png(image, metadata))
+    return frames
 
 
 def _description(anim) -> str:
@@ -568,51 +584,24 @@ def _plain_title(title: str) -> str:
     return re.sub(r"[$\\{}]", "", title).replace("_", "").strip()
 
 
-def _jshtml(anim, default_mode: str) -> str:
-    """matplotlib's ``to_jshtml``, with every frame's PNG carrying :func:`text_metadata`."""
-    import tempfile
-    from pathlib import Path
-
-    metadata = text_metadata(anim._fig)
-    with tempfile.TemporaryDirectory() as folder:
-        path = Path(folder, "animation.html")
-        writer = mpl_animation.HTMLWriter(
-            fps=1000 / anim._interval, embed_frames=True, default_mode=default_mode
-        )
-        anim.save(str(path), writer=writer, savefig_kwargs={"metadata": metadata})
-        return path.read_text()
-
-
 def animation_html(anim, max_bytes: int = 2_000_000) -> str:
     """The animation as a self-contained HTML player, within a byte budget.
 
-    The frames are matplotlib's (``to_jshtml``, re-encoded as indexed PNG); the player is the
-    book's own: it fills the text column and shrinks with it, its buttons are inline SVG
-    icons with accessible names, its slider is labelled, and its frame carries the sentence
-    of :func:`animate`'s ``description`` (or one made from the title) as alt text.
-    Raises :class:`AnimationTooLarge` rather than letting matplotlib drop frames silently
-    when ``animation.embed_limit`` is reached, or when the page would exceed ``max_bytes``.
+    The frames are drawn by matplotlib and stored as indexed PNG; the player is the book's own
+    (matplotlib's ``to_jshtml`` takes its icons from a CDN): it fills the text column and
+    shrinks with it, its buttons are inline SVG icons with accessible names, its slider is
+    labelled, and its frame carries the sentence of :func:`animate`'s ``description`` (or one
+    made from the title) as alt text.
+    Raises :class:`AnimationTooLarge` when the player would exceed ``max_bytes`` or
+    matplotlib's ``animation.embed_limit``, rather than dropping frames.
     """
     import html as html_lib
     import uuid
 
     limit = float(mpl.rcParams["animation.embed_limit"]) * 1024 * 1024
-    source = _jshtml(anim, default_mode="loop")
-    frames = [
-        _palette_png(uri)
-        for _, uri in sorted(
-            ((int(i), uri) for i, uri in _FRAME.findall(source)), key=lambda item: item[0]
-        )
-    ]
-    expected = getattr(anim, "_lagrange_frames", None)
-    if expected is not None and len(frames) < expected:
-        raise AnimationTooLarge(
-            f"matplotlib kept {len(frames)} of {expected} frames (animation.embed_limit = "
-            f"{mpl.rcParams['animation.embed_limit']} MB); use fewer frames or a smaller "
-            "figure."
-        )
-    if not frames:
-        raise AnimationTooLarge("matplotlib embedded no frame of the animation.")
+    if getattr(anim, "_lagrange_frames", None) is None:
+        raise LagrangeError("animation_html shows an animation made by animate().")
+    frames = _frames(anim)
     ident = "lagrange-anim-" + uuid.uuid4().hex
     alt = html_lib.escape(_description(anim), quote=True)
     width, height = (round(v) for v in anim._fig.get_size_inches() * anim._fig.dpi)

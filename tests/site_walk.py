@@ -203,13 +203,19 @@ def wait_for_mathjax(page) -> None:
     page.evaluate("async () => { if (window.MathJax) await MathJax.startup.promise; }")
 
 
+# The theme's colours change with a CSS transition: measure them once it has ended.
+TRANSITIONS_ENDED = """() => document.getAnimations().every(
+    (a) => !(a instanceof CSSTransition) || a.playState !== 'running')"""
+
+
 def switch_mode(page, mode: str) -> None:
     """Choose light or dark mode as a reader does, with the theme's button (it cycles)."""
     for _ in range(3):
         if page.evaluate("document.documentElement.dataset.theme") == mode:
-            return
+            break
         page.evaluate("document.querySelector('.theme-switch-button').click()")
     assert page.evaluate("document.documentElement.dataset.theme") == mode, mode
+    page.wait_for_function(TRANSITIONS_ENDED, timeout=10_000)
 
 
 def _screenshot(page, size: str, entry: str, mode: str) -> None:

@@ -270,3 +270,38 @@ def test_animation_frames_record_their_text_size():
     info = _png_text(base64.b64decode(frames[0]))
     assert info[DPI_KEY] == "72"
     assert float(info[TEXT_KEY]) == 9  # the clock, the smallest text of the frame
+
+
+def test_animation_frames_are_the_pictures_matplotlib_saves():
+    """Each frame of the player is the figure as ``savefig`` renders it at that frame.
+
+    The oracle is matplotlib's own PNG of the figure, put through the same 32-colour palette.
+    """
+    import base64
+    import io
+
+    from PIL import Image
+
+    from lagrange_lib.plotting import _palette_png
+
+    s = cat.double_pendulum()
+    run = s.simulate(DOUBLE, [2.0, 2.0, 0, 0], (0, 3))
+    anim = animate(run, s, frames=6, title="Frames")
+    html = animation_html(anim)
+    shown = re.findall(r'frames\[\d+\] = "data:image/png;base64,([^"]+)"', html)
+    assert len(shown) == 6
+
+    def pixels(data: bytes) -> np.ndarray:
+        return np.asarray(Image.open(io.BytesIO(data)).convert("RGB"))
+
+    for i in (0, 3, 5):
+        anim._func(i)
+        buffer = io.BytesIO()
+        anim._fig.savefig(buffer, format="png", dpi=anim._fig.dpi)
+        saved = Image.open(io.BytesIO(buffer.getvalue()))
+        oracle = _palette_png(saved, {}).split(",", 1)[1]
+        assert np.array_equal(pixels(base64.b64decode(shown[i])), pixels(base64.b64decode(oracle)))
+    # and the frames differ: the sketch moves
+    assert not np.array_equal(
+        pixels(base64.b64decode(shown[0])), pixels(base64.b64decode(shown[5]))
+    )
