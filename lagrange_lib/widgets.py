@@ -155,6 +155,7 @@ class Explorer:
         # The figure is shown as a PNG in an Image widget: one draw per refresh, no flicker.
         self.image = w.Image(format="png")
         self.dpi = dpi
+        self._text_record: dict[str, str] | None = None
         self._compiled_for: tuple | None = None
         self._model = None
         with book_style():
@@ -326,10 +327,12 @@ class Explorer:
         else:
             self._drawing.set_states(self.parameters, run.q, run.t)
         self._drawing.update(len(run.t) - 1)
+        if self._text_record is None:
+            # The text sizes do not change when the sliders move: find them once (it costs a
+            # draw of the figure), not at every refresh.
+            self._text_record = text_metadata(self._figure, self.dpi)
         buffer = io.BytesIO()
-        self._figure.savefig(
-            buffer, format="png", dpi=self.dpi, metadata=text_metadata(self._figure, self.dpi)
-        )
+        self._figure.savefig(buffer, format="png", dpi=self.dpi, metadata=self._text_record)
         self.image.value = buffer.getvalue()
         self.refreshes += 1
         self.last_refresh_seconds = time.perf_counter() - start

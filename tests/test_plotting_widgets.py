@@ -305,3 +305,16 @@ def test_animation_frames_are_the_pictures_matplotlib_saves():
     assert not np.array_equal(
         pixels(base64.b64decode(shown[0])), pixels(base64.b64decode(shown[5]))
     )
+
+
+def test_explorer_draws_its_figure_once_per_slider_move_and_records_its_text_size():
+    from lagrange_lib.plotting import DPI_KEY, TEXT_KEY
+
+    ex = explore(cat.simple_pendulum(), {"m": 1, "l": 1, "g": 9.81}, {"phi": 0.5}, t_span=(0, 2))
+    draws = []
+    ex._figure.canvas.mpl_connect("draw_event", lambda event: draws.append(1))
+    for k, value in enumerate((0.6, 0.7, 0.8), start=1):
+        ex.sliders["phi"].value = value
+        assert len(draws) == k, f"{len(draws)} draws of the figure for {k} slider moves"
+    info = _png_text(ex.image.value)
+    assert info[DPI_KEY] == f"{ex.dpi:g}" and float(info[TEXT_KEY]) > 0
