@@ -226,6 +226,8 @@ def _screenshot(page, size: str, entry: str, mode: str) -> None:
 
 def _open_solutions(page) -> list[str]:
     """Open every solution with its button: each must be folded before and shown after."""
+    from playwright.sync_api import TimeoutError as PlaywrightTimeout
+
     problems = []
     toggles = page.locator(".solution .toggle-button")
     for i in range(toggles.count()):
@@ -238,7 +240,7 @@ def _open_solutions(page) -> list[str]:
         button.click()
         try:
             body.wait_for(state="visible", timeout=5_000)
-        except Exception:  # Playwright's TimeoutError: reported, not raised
+        except PlaywrightTimeout:  # reported with the others, not raised
             problems.append(f"solution {i} does not open")
     return problems
 

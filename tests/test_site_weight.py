@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pytest
 from browser import browser, serve
-from site_walk import walk_group
+from site_walk import TRANSITIONS_ENDED, wait_for_mathjax, walk_group
 
 from conftest import ROOT
 from test_book_structure import toc_files
@@ -144,10 +144,8 @@ def test_the_trimmed_style_sheet_styles_every_element_as_the_theme_does(built_si
 
                         page.route("**/pydata-sphinx-theme.css*", theirs_instead)
                     page.goto(f"{base}/{entry}.html", wait_until="networkidle")
-                    page.evaluate(
-                        "async () => { if (window.MathJax) await MathJax.startup.promise; }"
-                    )
-                    page.wait_for_timeout(300)
+                    wait_for_mathjax(page)
+                    page.wait_for_function(TRANSITIONS_ENDED)
                     styles.append(page.evaluate(STYLE_PROBE))
                     page.close()
                 trimmed, theirs = styles
