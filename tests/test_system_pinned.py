@@ -1,0 +1,162 @@
+"""Behaviour of lagrange_lib.system that the mutation run showed no other test checked.
+
+Positions and drawings of a driven system at times other than 0, the messages of refused
+configurations and initial states, the solver settings that reach scipy, and the repr.
+"""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+import pytest
+import sympy as sp
+from scipy.integrate import solve_ivp
+
+from lagrange_lib import Particle, System, coordinates, t
+from lagrange_lib.errors import StateError
+from lagrange_lib.sketch import Rod, Support
+
+M, L, G, A, NU = sp.symbols("m l g a nu", positive=True)
+DRIVEN = {"m": 1.0, "l": 0.8, "g": 9.81, "a": 0.3, "nu": 2.0}
+
+
+def driven_pendulum() -> System:
+    """A pendulum (y up) whose support moves as S(t) = (a cos νt, 0), drawn from the support."""
+    (phi,) = coordinates("phi")
+    support = sp.Matrix([A * sp.cos(NU * t), 0])
+    r = support + L * sp.Matrix([sp.sin(phi), -sp.cos(phi)])
+    return System(
+        [Particle(M, r)], [phi], potential=M * G * r[1], sketch=[Support(support), Rod(support, 0)]
+    )
+
+
+def support_by_hand(time):
+    """S(t) with the numbers of DRIVEN, worked directly."""
+    time = np.asarray(time, dtype=float)
+    return np.stack([DRIVEN["a"] * np.cos(DRIVEN["nu"] * time), np.zeros_like(time)], axis=-1)
+
+
+def bob_by_hand(phi, time):
+    """r(φ, t) = S(t) + l (sin φ, −cos φ) with the numbers of DRIVEN."""
+    phi = np.asarray(phi, dtype=float)
+    swing = DRIVEN["l"] * np.stack([np.sin(phi), -np.cos(phi)], axis=-1)
+    return support_by_hand(time) + swing
+
+
+def oscillator() -> System:
+    """A mass m on a spring k along x: ẍ = −(k/m) x."""
+    (x,) = coordinates("x")
+    m, k = sp.symbols("m k", positive=True)
+    return System([Particle(m, sp.Matrix([x, 0]))], [x], potential=k * x**2 / 2)
+
+
+SPRING = {"m": 2.0, "k": 8.0}  # ω = 2
+
+
+def oscillator_rhs(time, y):
+    """The oscillator's first-order system, written by hand (works on (2,) and (2, k) states)."""
+    omega2 = SPRING["k"] / SPRING["m"]
+    return np.array([y[1], -omega2 * y[0]])
+
+
+# --- a driven system is placed at the time asked for ---------------------------------------------
+
+
+def test_positions_at_a_later_time_follow_the_moving_support():
+    s = driven_pendulum()
+    at = s.positions_at(DRIVEN, [0.4], time=1.3)
+    np.testing.assert_allclose(at, [bob_by_hand(0.4, 1.3)], atol=1e-12)
+    batch = s.positions_at(DRIVEN, [[0.4], [-0.2]], time=1.3)
+    np.testing.assert_allclose(batch, [[bob_by_hand(0.4, 1.3)], [bob_by_hand(-0.2, 1.3)]])
+
+
+def test_drawing_points_put_the_particle_and_the_driven_support_where_they_are_at_each_time():
+    s = driven_pendulum()
+    drawn_layout, points, sizes = s.drawing(DRIVEN)
+    phis = np.array([0.4, -0.2, 1.0])
+    times = np.array([0.0, 0.7, 1.3])
+    drawn = points([phis], times)
+    assert drawn.shape == (3, 2, 2)
+    np.testing.assert_allclose(drawn[:, 0], bob_by_hand(phis, times), atol=1e-12)
+    np.testing.assert_allclose(drawn[:, 1], support_by_hand(times), atol=1e-12)
+    assert drawn_layout.particles == (0,)
+    assert sizes.shape == (0,)
+
+
+def test_drawing_points_refuse_a_complex_configuration_rather_than_drop_its_imaginary_part():
+    _, points, _ = driven_pendulum().drawing(DRIVEN)
+    with pytest.raises(TypeError, match="complex"):
+        points([[0.4 + 0.1j]], [0.0])
+
+
+# --- refused configurations say what was given ------------------------------------------------
+
+
+def test_a_configuration_that_is_not_numbers_is_refused_naming_the_coordinates_and_the_input():
+    s = driven_pendulum()
+    with pytest.raises(StateError, match=re.escape("one per coordinate phi(t))") + ".*q=\\['a'\\]"):
+        s.positions_at(DRIVEN, ["a"])
+    with pytest.raises(StateError, match=re.escape("time='soon'")):
+        s.positions_at(DRIVEN, [0.1], time="soon")
+
+
+def test_a_configuration_that_is_not_finite_is_refused_showing_the_values():
+    s = driven_pendulum()
+    with pytest.raises(StateError, match=re.escape("q=[nan] at time 0.0 is not finite")):
+        s.positions_at(DRIVEN, [float("nan")])
+    with pytest.raises(StateError, match=re.escape("q=[0.1] at time inf is not finite")):
+        s.positions_at(DRIVEN, [0.1], time=float("inf"))
+
+
+# --- initial states keyed by something else than a coordinate ----------------------------------
+
+
+def test_a_key_that_is_neither_coordinate_nor_velocity_keeps_its_own_name():
+    s = driven_pendulum()
+    (phi,) = s.coordinates
+    theta = sp.Symbol("theta")
+    assert s.state_name(theta) == "theta"
+    assert s.state_name(sp.Function("psi")(t).diff(t)) == "Derivative(psi(t), t)"
+    with pytest.raises(StateError, match=r"unknown initial value\(s\) for theta; .*phi, phi_dot"):
+        s.initial_state({phi: 0.1, theta: 2.0})
+
+
+# --- the solver settings reach scipy ------------------------------------------------------------
+
+
+def test_simulate_hands_rtol_and_atol_to_the_solver():
+    """The steps of a run equal those of solve_ivp on the hand-written equations, same settings.
+
+    The amplitude is small, so the loose atol alone sets the step size: swapping or dropping
+    either tolerance changes the steps.
+    """
+    y0 = [1e-3, 0.0]
+    rtol, atol = 1e-10, 1e-4
+    run = oscillator().simulate(SPRING, y0, (0.0, 3.0), method="DOP853", rtol=rtol, atol=atol)
+    reference = solve_ivp(oscillator_rhs, (0.0, 3.0), y0, method="DOP853", rtol=rtol, atol=atol)
+    assert len(run.t) == len(reference.t)
+    np.testing.assert_allclose(run.t, reference.t, rtol=1e-9)
+    np.testing.assert_allclose(run.q[0], 1e-3 * np.cos(2.0 * run.t), atol=1e-4)
+
+
+def test_simulate_ensemble_hands_its_options_to_the_solver():
+    s = oscillator()
+    Y0 = np.array([[1.0, 0.0], [0.0, 2.0]])  # x = cos 2t and x = sin 2t
+    times, Y = s.simulate_ensemble(SPRING, Y0, (0.0, 1.0), rtol=1e-11, atol=1e-11, max_step=0.05)
+    assert np.all(np.diff(times) <= 0.05 + 1e-12)
+    assert len(times) >= 21
+    np.testing.assert_allclose(Y[0, 0], np.cos(2.0 * times), atol=1e-9)
+    np.testing.assert_allclose(Y[1, 0], np.sin(2.0 * times), atol=1e-9)
+    np.testing.assert_allclose(Y[1, 1], 2.0 * np.cos(2.0 * times), atol=1e-9)
+
+
+# --- repr -----------------------------------------------------------------------------------
+
+
+def test_repr_counts_the_particles_and_lists_the_coordinates():
+    phi1, phi2 = coordinates("phi1 phi2")
+    r1 = L * sp.Matrix([sp.sin(phi1), -sp.cos(phi1)])
+    r2 = r1 + L * sp.Matrix([sp.sin(phi2), -sp.cos(phi2)])
+    s = System([Particle(M, r1), Particle(M, r2)], [phi1, phi2])
+    assert repr(s) == "System(2 particle(s), coordinates (phi1(t), phi2(t)))"
