@@ -382,7 +382,16 @@ class BoundModel:
         y = np.asarray(y, dtype=float)
         if y.ndim == 1:
             try:
-                return np.array(self.functions["rhs"](time, y.tolist()), dtype=float)
+                rates = self.functions["rhs"](time, y.tolist())
+                return np.array(rates, dtype=float)
+            except TypeError:
+                if not any(isinstance(rate, complex) for rate in rates):
+                    raise
+                raise StateError(
+                    f"the equations of motion are not real at the state {y.tolist()} "
+                    f"(t = {time}): a power or root of a negative number; keep the state "
+                    "where the potential and the positions are defined."
+                ) from None
             except np.linalg.LinAlgError:
                 raise SingularMassMatrixError(
                     f"the mass matrix is singular at the state {y.tolist()}."
