@@ -87,20 +87,34 @@ def _check_symbols(expr, system, what: str):
 
 
 def _random_values(system, expr, rng):
-    """Numbers for every symbol, coordinate and derivative in expr (a generic point)."""
-    subs = {}
+    """Numbers for every symbol, coordinate and derivative in expr (a generic point).
+
+    The derivatives come as (derivative, number) pairs, highest order first, to be substituted
+    in that order: a q⃛ in an answer gets its own number, instead of becoming the derivative
+    of the number that replaced q̈ (which is 0).
+    """
+    derivatives = {}
     for c in system.coordinates:
-        subs[c.diff(t, 2)] = rng.uniform(-1.5, 1.5)
-        subs[c.diff(t)] = rng.uniform(-1.5, 1.5)
+        derivatives[c.diff(t, 2)] = rng.uniform(-1.5, 1.5)
+        derivatives[c.diff(t)] = rng.uniform(-1.5, 1.5)
+    higher = [
+        d
+        for d in sp.sympify(expr).atoms(sp.Derivative)
+        if d.expr in system.coordinates and d.derivative_count > 2
+    ]
+    for d in sorted(higher, key=sp.default_sort_key):
+        derivatives[d] = rng.uniform(-1.5, 1.5)
+    subs = sorted(derivatives.items(), key=lambda item: -item[0].derivative_count)
     point = {c: rng.uniform(0.3, 1.2) for c in system.coordinates}
     params = {p: rng.uniform(0.6, 1.8) for p in system.parameters}
     return subs, point, params | {t: rng.uniform(0.1, 1.0)}
 
 
 def _numeric(expr, system, rng):
+    """expr at a generic point: unevaluated derivatives worked out first (chain rule)."""
+    expr = sp.sympify(expr).doit()
     subs, point, params = _random_values(system, expr, rng)
-    value = sp.sympify(expr).subs(subs).subs(point).subs(params)
-    value = value.doit() if value.has(sp.Derivative, sp.Subs) else value
+    value = expr.subs(subs).subs(point).subs(params)
     return complex(sp.N(value))
 
 

@@ -43,6 +43,20 @@ def test_equation_verdicts():
     assert check_equation(d.equations[0], d, p2).status == "wrong"
 
 
+def test_an_answer_with_a_third_derivative_or_an_unevaluated_one_is_judged_as_written():
+    """A q⃛ is no term of a Lagrange equation, and d/dt cos φ is −sin φ φ̇ (chain rule).
+
+    The numeric zero test gives each derivative of the answer its own number: replacing q̈
+    first would turn q⃛ into the derivative of a number, 0, and accept the answer.
+    """
+    residual = m * l**2 * PHI.diff(t, 2) + m * g * l * sp.sin(PHI)
+    assert check_equation(residual + PHI.diff(t, 3), S, PHI).status == "wrong"
+    assert check_equation(residual + l * PHI.diff(t, 3) * V, S, PHI).status == "wrong"
+    unevaluated = sp.Derivative(sp.cos(PHI), t)
+    assert check_equation(residual + unevaluated, S, PHI).status == "wrong"
+    assert check_equation(residual + unevaluated + sp.sin(PHI) * V, S, PHI).status == "right"
+
+
 def test_acceleration_verdicts():
     assert check_acceleration(-g / l * sp.sin(PHI), S, PHI).status == "right"
     same = check_acceleration(-2 * g * sp.sin(PHI / 2) * sp.cos(PHI / 2) / l, S, PHI)
