@@ -246,7 +246,8 @@ def classify_constraint(constraint, cartesian) -> ConstraintKind:
         rheo = _explicit_time(flat, variables)
         return ConstraintKind(False, rheo, "non-holonomic (non-linear in the velocities)")
     a_t = sp.expand(flat.xreplace({v: 0 for v in plain_v}))
-    rheo = _explicit_time(sp.Add(*coeffs, a_t), variables) or a_t != 0
+    # Each coefficient on its own: in t ẋ + (1 − t) ẏ the sum of the coefficients is free of t.
+    rheo = any(_explicit_time(c, variables) for c in (*coeffs, a_t)) or a_t != 0
     plain_x = [sp.Dummy(str(v.func)) for v in variables]
     to_plain = dict(zip(variables, plain_x, strict=True))
     form = [c.xreplace(to_plain) for c in coeffs]

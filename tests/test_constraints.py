@@ -136,3 +136,17 @@ def test_pfaffian_form_errors_name_the_problem():
         is_integrable([[1, 2]], [x_, x_])
     with pytest.raises(ConstraintError, match="velocities"):
         classify_constraint(sp.Derivative(sp.Function("q")(t), t), [x, y])
+
+
+def test_a_velocity_constraint_whose_coefficients_depend_on_time_is_rheonomic():
+    """t ẋ + (1 − t) ẏ = 0: the sum of its coefficients is free of t, each one is not.
+
+    By hand, with t as a third variable: ω = t dx + (1 − t) dy, dω = dt∧dx − dt∧dy and
+    ω∧dω = dx∧dy∧dt ≠ 0, so the form is not integrable (non-holonomic), and it is rheonomic.
+    """
+    kind = classify_constraint(t * X.diff(t) + (1 - t) * Y.diff(t), [X, Y])
+    assert kind.rheonomic and not kind.holonomic
+    assert "non-holonomic" in kind.kind and "rheonomic" in kind.kind
+    assert not is_integrable([[t, 1 - t, 0]], [x, y, t])
+    steady = classify_constraint(X.diff(t) + Y.diff(t), [X, Y])
+    assert steady.holonomic and not steady.rheonomic
