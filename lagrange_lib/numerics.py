@@ -347,6 +347,15 @@ def _with_power(rhs: FunctionSpec, spec: ModelSpec, canon: Canonical) -> Functio
     return FunctionSpec("power_scalar", "state", "values", (canon(spec.power),))
 
 
+def _not_real(y, time) -> StateError:
+    """The error for a state where the equations of motion have no real value."""
+    return StateError(
+        f"the equations of motion are not real at the state {y.tolist()} (t = {time}): a root, "
+        "power or logarithm of a number outside its domain; keep the state where the potential "
+        "and the positions are defined."
+    )
+
+
 class BoundModel:
     """Equations of motion with numbers in: ``rhs(t, y)`` for ``solve_ivp``.
 
@@ -383,15 +392,6 @@ class BoundModel:
         if y.ndim == 1:
             try:
                 rates = self.functions["rhs"](time, y.tolist())
-                return np.array(rates, dtype=float)
-            except TypeError:
-                if not any(isinstance(rate, complex) for rate in rates):
-                    raise
-                raise StateError(
-                    f"the equations of motion are not real at the state {y.tolist()} "
-                    f"(t = {time}): a power or root of a negative number; keep the state "
-                    "where the potential and the positions are defined."
-                ) from None
             except np.linalg.LinAlgError:
                 raise SingularMassMatrixError(
                     f"the mass matrix is singular at the state {y.tolist()}."
@@ -400,6 +400,15 @@ class BoundModel:
                 raise SingularMassMatrixError(
                     f"the mass matrix is singular at the state {y.tolist()} (division by zero)."
                 ) from None
+            except ValueError as error:  # math.sqrt, math.log, … outside their domain
+                # (after LinAlgError, which is a ValueError too)
+                if "math domain error" not in str(error):
+                    raise
+                raise _not_real(y, time) from None
+            try:
+                return np.array(rates, dtype=float)
+            except TypeError:  # a complex rate: a fractional power of a negative number
+                raise _not_real(y, time) from None
         try:
             return self.functions["rhs_many"](time, y)
         except np.linalg.LinAlgError:

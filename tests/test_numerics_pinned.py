@@ -228,6 +228,13 @@ def test_a_state_where_the_equations_are_not_real_is_refused_naming_the_state():
     assert np.allclose(model.rhs(0.0, [0.5, 0.3]), [0.3, -2.5 * 2.0 * 0.5**1.5], rtol=1e-14)
     with pytest.raises(StateError, match=r"not real at the state \[-0\.5, 0\.3\]"):
         model.rhs(0.0, [-0.5, 0.3])
+    # U = k cos √x: its force k sin(√x) / (2√x) takes a square root, which math refuses at x < 0.
+    rooted = System([Particle(1, sp.Matrix([x, 0]))], [x], potential=k * sp.cos(sp.sqrt(x)))
+    model = rooted.compile({"k": 2.0})
+    force = 2.0 * np.sin(np.sqrt(0.5)) / (2 * np.sqrt(0.5))
+    assert np.allclose(model.rhs(0.0, [0.5, 0.1]), [0.1, force], rtol=1e-14)
+    with pytest.raises(StateError, match=r"not real at the state \[-0\.5, 0\.1\]"):
+        model.rhs(0.0, [-0.5, 0.1])
 
 
 def polar_oscillators(count: int) -> System:
