@@ -33,7 +33,9 @@ from .equations import (
     lagrange_equations,
     linear_in_accelerations,
     metric_tensor,
+    pfaffian_form,
     solve_accelerations,
+    solve_with_multipliers,
     variation,
 )
 from .errors import (
@@ -47,6 +49,7 @@ from .errors import (
     SingularMassMatrixError,
     StateError,
 )
+from .oscillations import NormalModes
 from .sketch import Circle, Pulley, Rod, Rope, Spring, Support, Track, View
 from .system import Particle, System
 
@@ -80,6 +83,9 @@ __all__ = [
     "christoffel_forcing",
     "energy_function",
     "energy_function_from_parts",
+    "pfaffian_form",
+    "solve_with_multipliers",
+    "NormalModes",
     "degrees_of_freedom",
     "independent_constraints",
     "classify_constraint",

@@ -23,7 +23,7 @@ import sympy as sp
 from ._plain import PlainCoordinates, plain_or_functions
 from ._simplify import collect_parameters, is_zero, tidy
 from .coordinates import as_expression, as_force, as_position, as_sequence, check_coordinates, t
-from .errors import LagrangeError, PositionError, SingularMassMatrixError
+from .errors import ConstraintError, LagrangeError, PositionError, SingularMassMatrixError
 
 __all__ = [
     "lagrange_equations",
@@ -37,6 +37,9 @@ __all__ = [
     "christoffel_forcing",
     "energy_function",
     "energy_function_from_parts",
+    "pfaffian_form",
+    "constraint_acceleration",
+    "solve_with_multipliers",
 ]
 
 
@@ -113,6 +116,8 @@ def linear_in_accelerations(equations, coords) -> tuple[sp.Matrix, sp.Matrix]:
 def solve_jointly(M: sp.Matrix, F: sp.Matrix, coords: Sequence) -> sp.Matrix:
     """q̈ = M⁻¹ F, all components at once; a singular M is a clear error.
 
+    ``F`` is a column, or a matrix of several columns solved with the same M.
+
     Up to three coordinates by the adjugate over the (tidied) determinant, beyond by LU.
     ``coords`` only names the coordinates in the error messages.
     """
@@ -132,7 +137,10 @@ def solve_jointly(M: sp.Matrix, F: sp.Matrix, coords: Sequence) -> sp.Matrix:
                 f"{', '.join(map(str, coords))} are not independent; drop one."
             )
         adj = M.adjugate()
-        return sp.Matrix([sp.Add(*[adj[i, j] * F[j] for j in range(n)]) / det for i in range(n)])
+        F = sp.Matrix(F)
+        return sp.Matrix(
+            n, F.shape[1], lambda i, k: sp.Add(*[adj[i, j] * F[j, k] for j in range(n)]) / det
+        )
     return M.LUsolve(F)
 
 
@@ -361,3 +369,86 @@ def energy_function_from_parts(M, T0, U, coords):
     v = sp.Matrix(plain.qdot)
     M = to_plain(sp.Matrix(M))
     return back((v.T * M * v)[0] / 2 - to_plain(sp.sympify(T0)) + to_plain(sp.sympify(U)))
+
+
+# --- constraints kept with multipliers ----------------------------------------------------
+
+
+def pfaffian_form(constraint, coords) -> tuple[sp.Matrix, sp.Expr, bool]:
+    """(a, a_t, holonomic): the constraint as Σ_α a_α(q, t) q̇_α + a_t(q, t) = 0  (§2-7).
+
+    A holonomic constraint f(q, t) = 0 (no velocity in it) gives its rate,
+    a_α = ∂f/∂q_α and a_t = ∂f/∂t; a Pfaffian one is read off as it stands. ``a`` is a
+    1 × n row. Anything else (an acceleration, a velocity squared, a constraint on none of
+    the coordinates) is refused with a :class:`~lagrange_lib.errors.ConstraintError`.
+    """
+    plain, to_plain, back = _plain(coords)
+    if isinstance(constraint, sp.Equality):
+        constraint = constraint.lhs - constraint.rhs
+    given = as_expression(constraint, "constraint")
+    g = to_plain(given)
+    if g.has(*plain.qddot):
+        raise ConstraintError(
+            f"constraint {given} = 0 contains an acceleration; a constraint restricts "
+            "positions, f(q, t) = 0, or velocities, Σ a(q, t) q̇ + a_t(q, t) = 0."
+        )
+    if not g.has(*plain.q, *plain.qdot):
+        raise ConstraintError(
+            f"constraint {given} = 0 involves none of the coordinates "
+            f"{', '.join(map(str, plain.coordinates))}; drop it or write it in them."
+        )
+    if not g.has(*plain.qdot):
+        row = sp.Matrix([[sp.diff(g, q) for q in plain.q]])
+        return back(row), back(sp.diff(g, t)), True
+    row = sp.Matrix([[sp.diff(g, v) for v in plain.qdot]])
+    if row.has(*plain.qdot):
+        raise ConstraintError(
+            f"constraint {given} = 0 is not linear in the velocities; a velocity constraint "
+            "the library keeps with a multiplier is Pfaffian, Σ_α a_α(q, t) q̇_α + a_t(q, t) = 0."
+        )
+    a_t = g.xreplace({v: 0 for v in plain.qdot})
+    return back(row), back(a_t), False
+
+
+def constraint_acceleration(a, a_t, coords) -> sp.Matrix:
+    """c with a q̈ = c on a motion that keeps a q̇ + a_t = 0: c = −(ȧ q̇ + ȧ_t)  (§2-7).
+
+    ``a`` is the m × n matrix of the constraints' rows, ``a_t`` their m free terms; the
+    time derivatives are total ones along q(t) (the chain rule, as for d/dt ∂L/∂q̇).
+    """
+    plain, to_plain, back = _plain(coords)
+    a, a_t = to_plain(sp.Matrix(a)), to_plain(sp.Matrix(a_t))
+    v = sp.Matrix(plain.qdot)
+    rates = []
+    for k in range(a.shape[0]):
+        total = plain.time_derivative(a_t[k])
+        for j in range(a.shape[1]):
+            total += plain.time_derivative(a[k, j]) * v[j]
+        rates.append(-total)
+    return back(sp.Matrix(rates))
+
+
+def solve_with_multipliers(M, F, a, c, coords, labels) -> tuple[sp.Matrix, sp.Matrix]:
+    """(q̈, λ) of M q̈ = F + aᵀ λ, a q̈ = c: Lagrange's equations with multipliers  (§2-7).
+
+    Solved through the Schur complement: with X = M⁻¹ aᵀ and y = M⁻¹ F,
+    λ = (a X)⁻¹ (c − a y) and q̈ = y + X λ. ``labels`` names the constraints in the error
+    raised when a X is singular (constraints that repeat or contradict one another).
+    """
+    M, F, a, c = (sp.Matrix(x) for x in (M, F, a, c))
+    m = a.shape[0]
+    both = solve_jointly(M, sp.Matrix.hstack(a.T, F), coords)
+    X, y = both[:, :m], both[:, m:]
+    S = (a * X).applyfunc(lambda e: sp.factor_terms(tidy(sp.together(e))))
+    r = c - a * y
+    if m <= 3:
+        det = sp.factor_terms(tidy(S.det(method="berkowitz")))
+        if is_zero(det):
+            raise ConstraintError(
+                f"the constraints {', '.join(labels)} are not independent (a M⁻¹ aᵀ is "
+                "singular): one repeats or contradicts the others; drop it."
+            )
+        lam = S.adjugate() * r / det
+    else:
+        lam = S.LUsolve(r)
+    return y + X * lam, lam

@@ -85,7 +85,9 @@ class ModelSpec:
     already solved (used for up to :data:`SOLVE_SYMBOLICALLY_UP_TO` coordinates).
     ``energy``: h(q, q̇, t); ``kinetic`` and ``potential``: T and U, whose ranges along a
     motion set its characteristic energy; ``power``: dh/dt on a motion,
-    Σ Φ_α q̇_α − ∂L/∂t (``None`` when it vanishes identically).
+    Σ Φ_α q̇_α − ∂L/∂t (``None`` when it vanishes identically). ``constraints``: the
+    residuals of the constraints kept with multipliers, f(q, t) or a q̇ + a_t, whose largest
+    size along a motion is its constraint drift (``None`` without constraints).
     """
 
     M: sp.Matrix
@@ -99,6 +101,7 @@ class ModelSpec:
     kinetic: sp.Expr | None = None
     potential: sp.Expr | None = None
     power: sp.Expr | None = None
+    constraints: tuple | None = None
 
     @property
     def n(self) -> int:
@@ -176,6 +179,9 @@ def model_functions(spec: ModelSpec) -> list[FunctionSpec]:
     if spec.kinetic is not None and spec.potential is not None:
         scale = (canon(spec.kinetic), canon(spec.potential))
         out.append(FunctionSpec("scale", "state", "values", scale))
+    if spec.constraints:
+        residuals = tuple(map(canon, spec.constraints))
+        out.append(FunctionSpec("constraints", "state", "values", residuals))
     return out
 
 
@@ -326,6 +332,7 @@ def generate(spec: ModelSpec) -> ModelCode:
         exprs.extend(spec.solved)
     observables = (spec.energy, spec.power, spec.kinetic, spec.potential)
     exprs.extend(e for e in observables if e is not None)
+    exprs.extend(spec.constraints or ())
     check_symbols(exprs, set(spec.q) | set(spec.qdot) | set(spec.parameters))
     canon = canonical_symbols(spec.q, spec.qdot, spec.parameters)
     chosen = []
@@ -441,6 +448,12 @@ class BoundModel:
         if "power_many" not in self.functions:
             return np.zeros(np.shape(y)[1:]) * np.zeros(np.shape(time))
         return self._observable("power", y, time)[0]
+
+    def constraint_residuals(self, y, time=0.0):
+        """The constraints' residuals f(q, t) or a q̇ + a_t at the state(s) y, shape (m, …)."""
+        if "constraints_many" not in self.functions:
+            return np.zeros((0, *np.shape(y)[1:]))
+        return self._observable("constraints", y, time)
 
     def energy_scale(self, y, time=0.0):
         """(T, U) at the state(s) y, used for the characteristic energy of a trajectory."""
@@ -580,6 +593,9 @@ class Trajectory:
         is integration error alone.
     energy_drift : float
         The largest size of that error divided by ``characteristic_energy``.
+    constraint_drift : float
+        The largest |f(q, t)| or |a q̇ + a_t| of the constraints kept with multipliers along
+        the motion (0 for a system without them).
     characteristic_energy : float
         The largest kinetic energy plus the range of the potential along the motion (not h₀,
         which may be zero).
@@ -593,6 +609,7 @@ class Trajectory:
     energy: np.ndarray
     work: np.ndarray
     energy_drift: float
+    constraint_drift: float
     characteristic_energy: float
     positions: np.ndarray
     coordinate_names: tuple
@@ -637,6 +654,8 @@ def _trajectory(model: BoundModel, times, y, extra, solution) -> Trajectory:
     positions = (
         model.positions(y, times) if model._points is not None else np.empty((len(times), 0, 0))
     )
+    residuals = model.constraint_residuals(y, times)
+    constraint_drift = float(np.max(np.abs(residuals))) if residuals.size else 0.0
     return Trajectory(
         t=times,
         q=y[:n],
@@ -644,6 +663,7 @@ def _trajectory(model: BoundModel, times, y, extra, solution) -> Trajectory:
         energy=energy,
         work=work - (work[0] if len(work) else 0.0),
         energy_drift=drift,
+        constraint_drift=constraint_drift,
         characteristic_energy=scale,
         positions=positions,
         coordinate_names=model.coordinate_names,

@@ -22,21 +22,32 @@ from functools import cached_property
 
 import numpy as np
 import sympy as sp
+from scipy.optimize import root
 
 from ._plain import PlainCoordinates
 from ._simplify import is_zero
 from .coordinates import as_expression, as_force, as_position, as_sequence, check_coordinates, t
 from .equations import (
     christoffel_forcing,
+    constraint_acceleration,
     energy_function,
     energy_function_from_parts,
     generalized_forces,
     kinetic_energy_parts,
     lagrange_equations,
     linear_in_accelerations,
+    pfaffian_form,
     solve_jointly,
+    solve_with_multipliers,
 )
-from .errors import LagrangeTypeError, MassError, PositionError, StateError
+from .errors import (
+    ConstraintError,
+    LagrangeError,
+    LagrangeTypeError,
+    MassError,
+    PositionError,
+    StateError,
+)
 from .numerics import (
     DEFAULT_ATOL,
     DEFAULT_METHOD,
@@ -54,9 +65,27 @@ from .numerics import (
 )
 from .numerics import simulate as _simulate
 from .numerics import simulate_ensemble as _simulate_ensemble
+from .oscillations import NormalModes, normal_modes
 from .sketch import Layout, Primitive, View, chain, layout
 
-__all__ = ["Particle", "System"]
+__all__ = ["Particle", "System", "DEFAULT_STABILISATION"]
+
+#: The rate α (1/s) at which the constraints' errors are damped in a simulation (Baumgarte):
+#: ë + 2α ė + α² e = 0 for a holonomic f, ė + α e = 0 for a velocity constraint.
+DEFAULT_STABILISATION = 1.0
+
+# The stabilisation rate stays a symbol in the generated code, bound with the parameters.
+_ALPHA = sp.Dummy("stabilisation", positive=True)
+
+
+def _stabilisation_rate(value) -> float:
+    try:
+        rate = float(value)
+    except (TypeError, ValueError):
+        raise StateError(f"stabilisation must be a rate in 1/s, got {value!r}.") from None
+    if not (np.isfinite(rate) and rate >= 0):
+        raise StateError(f"stabilisation must be a finite rate ≥ 0 (1/s), got {rate}.")
+    return rate
 
 
 @dataclass(frozen=True)
@@ -99,11 +128,24 @@ class System:
     sketch : sequence of sketch primitives, optional
         How the figures draw the system (:mod:`lagrange_lib.sketch`); by default, in the
         plane, a chain of rods from the origin through the particles.
-    view : View, optional
-        Which axes the figures show, and how the particles are drawn.
+    constraints : sequence of expressions, optional
+        Constraints kept with Lagrange multipliers instead of eliminated: each is holonomic,
+        f(q, t) = 0, or Pfaffian, Σ_α a_α(q, t) q̇_α + a_t(q, t) = 0 (an expression, or an
+        ``Eq``). Lagrange's equations then read M q̈ = F + Σ_k λ_k a_k (a holonomic f gives
+        a_k = ∂f/∂q), and :attr:`accelerations` solves for q̈ and the λ_k together.
     """
 
-    def __init__(self, particles, coordinates, potential=0, forces=None, *, sketch=None, view=None):
+    def __init__(
+        self,
+        particles,
+        coordinates,
+        potential=0,
+        forces=None,
+        *,
+        constraints=None,
+        sketch=None,
+        view=None,
+    ):
         if isinstance(particles, Particle):
             particles = [particles]
         particles = tuple(as_sequence(particles, "particles"))
@@ -126,6 +168,7 @@ class System:
         self.potential = as_expression(potential, "potential")
         self._check_positions()
         self.forces = self._check_forces(forces)
+        self.constraints = self._check_constraints(constraints)
         if view is not None and not isinstance(view, View):
             raise LagrangeTypeError(f"view must be a lagrange_lib.sketch.View, got {view!r}.")
         self.view = view if view is not None else View()
@@ -133,6 +176,8 @@ class System:
             sketch = chain(len(particles)) if self.dimension == 2 else []
         self.sketch: tuple[Primitive, ...] = tuple(as_sequence(sketch, "sketch"))
         self._check_sketch()  # a malformed sketch is refused now, not at the first figure
+        if self.constraints:  # and malformed or dependent constraints now, not at a solve
+            self._check_constraint_rank()
 
     def _check_positions(self):
         names = {str(c): c for c in self.coordinates}
@@ -172,6 +217,40 @@ class System:
         return tuple(
             as_force(f, self.dimension, what=f"force on particle {i}") for i, f in enumerate(forces)
         )
+
+    def _check_constraints(self, constraints) -> tuple:
+        if constraints is None:
+            return ()
+        if isinstance(constraints, sp.Basic | str):
+            constraints = [constraints]
+        out = []
+        for k, c in enumerate(as_sequence(constraints, "constraints")):
+            if isinstance(c, str):
+                raise LagrangeTypeError(
+                    f"constraint {k} is the string {c!r}; write it as a sympy expression "
+                    "f with f = 0 (or an Eq), e.g. r - l."
+                )
+            if isinstance(c, sp.Equality):
+                c = c.lhs - c.rhs
+            if c is sp.true or c is sp.false:
+                raise ConstraintError(
+                    f"constraint {k} is {c}: an Eq that sympy already evaluated; "
+                    "pass the expression f of f = 0 itself."
+                )
+            c = as_expression(c, f"constraint {k}")
+            stray = {
+                f
+                for f in c.atoms(sp.core.function.AppliedUndef)
+                if f not in self.coordinates and f.args == (t,)
+            }
+            if stray:
+                raise ConstraintError(
+                    f"constraint {k}, {c} = 0, depends on "
+                    f"{', '.join(sorted(map(str, stray)))}, which is not among the coordinates "
+                    f"{', '.join(map(str, self.coordinates))}; add it to them."
+                )
+            out.append(c)
+        return tuple(out)
 
     # --- what the transformation relations give at once -------------------------------
 
@@ -319,22 +398,145 @@ class System:
     def equations(self) -> tuple:
         """Lagrange residuals d/dt(∂L/∂q̇_α) − ∂L/∂q_α − Φ_α, one per coordinate  (§2-3, §2-5).
 
-        Each equals M q̈ − F; a motion makes every one of them zero.
+        Each equals M q̈ − F (− Σ_k λ_k a_kα with constraints kept by :attr:`multipliers`);
+        a motion makes every one of them zero.
         """
         M, F = self._plain_equations_of_motion
         E = M * sp.Matrix(self._plain.qddot) - F
+        if self.constraints:
+            E -= self._constraint_rows[0].T * sp.Matrix(self.multipliers)
         return tuple(self._plain.unplain(e) for e in E)
 
     @cached_property
     def _plain_accelerations(self) -> sp.Matrix:
+        if self.constraints:
+            return self._plain_stabilised_solution[0].xreplace({_ALPHA: 0})
         M, F = self._plain_equations_of_motion
         return solve_jointly(M, F, self.coordinates)
 
     @property
     def accelerations(self) -> dict:
-        """{q̈_α → expression}, M q̈ = F solved for all accelerations together  (§2-3)."""
+        """{q̈_α → expression}, M q̈ = F solved for all accelerations together  (§2-3).
+
+        With constraints kept by multipliers, q̈ and the λ_k are solved jointly from
+        M q̈ = F + aᵀ λ and the constraints' second rates; the dict holds both, keyed by
+        ``q.diff(t, 2)`` and by the symbols of :attr:`multipliers`.
+        """
         acc = self._plain_accelerations
-        return {c.diff(t, 2): self._plain.unplain(acc[i]) for i, c in enumerate(self.coordinates)}
+        out = {c.diff(t, 2): self._plain.unplain(acc[i]) for i, c in enumerate(self.coordinates)}
+        for k, lam in enumerate(self.multipliers):
+            out[lam] = self._plain.unplain(self._plain_multipliers[k])
+        return out
+
+    # --- constraints kept with multipliers ---------------------------------------------------
+
+    @cached_property
+    def _constraint_rows(self) -> tuple[sp.Matrix, sp.Matrix, tuple[bool, ...]]:
+        """(a, a_t, holonomic) on plain symbols: every constraint as a q̇ + a_t = 0."""
+        rows, free, kinds = [], [], []
+        for k, c in enumerate(self.constraints):
+            try:
+                row, a_t, holonomic = pfaffian_form(c, self.coordinates)
+            except ConstraintError as error:
+                raise ConstraintError(f"constraint {k}: {error}") from None
+            rows.append(self._plain.plain(row))
+            free.append(self._plain.plain(a_t))
+            kinds.append(holonomic)
+        a = sp.Matrix.vstack(*rows) if rows else sp.zeros(0, self.dof)
+        return a, sp.Matrix(free), tuple(kinds)
+
+    @cached_property
+    def _plain_constraints(self) -> tuple:
+        """The residual of each constraint on plain symbols: f(q, t), or a q̇ + a_t."""
+        return tuple(self._plain.plain(c) for c in self.constraints)
+
+    def _check_constraint_rank(self) -> None:
+        """Refuse a constraint whose row a is a combination of the rows before it."""
+        a = self._constraint_rows[0]
+        symbols = sorted(a.free_symbols, key=str)
+        rng = np.random.default_rng(7)
+        best = [0] * a.shape[0]
+        for _ in range(4):
+            values = {s: sp.Float(rng.uniform(0.3, 1.3)) for s in symbols}
+            try:
+                A = np.array(a.xreplace(values).evalf(), dtype=float)
+            except (TypeError, ValueError):
+                continue
+            if not np.all(np.isfinite(A)):
+                continue
+            for k in range(1, A.shape[0] + 1):
+                sv = np.linalg.svd(A[:k], compute_uv=False)
+                best[k - 1] = max(best[k - 1], int(np.sum(sv > 1e-10 * max(sv[0], 1e-300))))
+        for k, rank in enumerate(best):
+            if rank < k + 1:
+                earlier = "the ones before it" if k else "the coordinates"
+                raise ConstraintError(
+                    f"constraint {k}, {self.constraints[k]} = 0, is not independent of "
+                    f"{earlier}: its row a = {list(self.constraint_matrix[0].row(k))} is a "
+                    "combination of theirs, so the set is redundant or contradictory "
+                    "(rank-deficient) and its multipliers are undetermined; drop it."
+                )
+
+    @property
+    def constraint_matrix(self) -> tuple[sp.Matrix, sp.Matrix]:
+        """(a, a_t): the constraints as a(q, t) q̇ + a_t(q, t) = 0, a of shape m × n  (§2-7).
+
+        A holonomic f(q, t) = 0 enters through its rate: a_kα = ∂f_k/∂q_α, a_tk = ∂f_k/∂t.
+        """
+        a, a_t, _ = self._constraint_rows
+        return self._plain.unplain(a), self._plain.unplain(a_t)
+
+    @cached_property
+    def multipliers(self) -> tuple[sp.Symbol, ...]:
+        """λ_1 … λ_m, one Lagrange multiplier per constraint (empty without constraints)."""
+        taken = {str(p) for p in self.parameters}
+        out = tuple(sp.Symbol(f"lambda_{k + 1}", real=True) for k in range(len(self.constraints)))
+        clash = sorted(str(x) for x in out if str(x) in taken)
+        if clash:
+            raise ConstraintError(
+                f"the multipliers are named {', '.join(clash)}, like parameters of the system; "
+                "rename those parameters."
+            )
+        return out
+
+    @cached_property
+    def _plain_stabilised_solution(self) -> tuple[sp.Matrix, sp.Matrix]:
+        """(q̈, λ) with each constraint's error damped at the rate α (Baumgarte).
+
+        a q̈ = c − 2α ḟ − α² f for a holonomic f (ḟ = a q̇ + a_t), a q̈ = c − α g for a
+        velocity constraint g = a q̇ + a_t; α = 0 gives the exact equations.
+        """
+        a, a_t, holonomic = self._constraint_rows
+        P = self._plain
+        M, F = self._plain_equations_of_motion
+        c = constraint_acceleration(a, a_t, P)
+        rate = a * sp.Matrix(P.qdot) + a_t
+        damped = [
+            c[k] - 2 * _ALPHA * rate[k] - _ALPHA**2 * self._plain_constraints[k]
+            if holonomic[k]
+            else c[k] - _ALPHA * rate[k]
+            for k in range(len(self.constraints))
+        ]
+        labels = [str(x) for x in self.constraints]
+        return solve_with_multipliers(M, F, a, sp.Matrix(damped), self.coordinates, labels)
+
+    @cached_property
+    def _plain_multipliers(self) -> sp.Matrix:
+        return self._plain_stabilised_solution[1].xreplace({_ALPHA: 0})
+
+    @property
+    def constraint_forces(self) -> tuple:
+        """Q_α = Σ_k λ_k a_kα, the generalized forces of the constraints, λ solved  (§2-2, §2-7).
+
+        For a holonomic constraint written as a length (r − l = 0 with r a coordinate) Q_r is
+        the physical force along r: the pendulum's rod pulls with −Q_r.
+        """
+        a = self._constraint_rows[0]
+        lam = self._plain_multipliers
+        return tuple(
+            self._plain.unplain(sp.Add(*[lam[k] * a[k, j] for k in range(a.shape[0])]))
+            for j in range(self.dof)
+        )
 
     # --- first integrals -----------------------------------------------------------------
 
@@ -374,15 +576,18 @@ class System:
     def conserved_quantities(self) -> dict:
         """{name → expression} of the first integrals the Lagrangian shows at once  (§2-4, §2-5).
 
-        ``p_<q>`` for each cyclic coordinate q on which Φ does no work (Φ_q = 0), and
-        ``h``, the energy function, when ∂L/∂t = 0 and there are no generalized forces.
+        ``p_<q>`` for each cyclic coordinate q on which neither Φ nor a constraint acts
+        (Φ_q = 0 and a_kq = 0), and ``h``, the energy function, when ∂L/∂t = 0, there are no
+        generalized forces and no constraint depends on t (a_t = 0).
         """
         out = {}
+        a, a_t, _ = self._constraint_rows
         for c in self.cyclic_coordinates:
             i = self.coordinates.index(c)
-            if is_zero(self._plain_generalized_forces[i]):
+            free = all(is_zero(a[k, i]) for k in range(a.shape[0]))
+            if free and is_zero(self._plain_generalized_forces[i]):
                 out[f"p_{c.func}"] = self.momenta[i]
-        if is_zero(self._plain_power):
+        if is_zero(self._plain_power) and all(is_zero(x) for x in a_t):
             out["h"] = self.energy_function
         return out
 
@@ -390,6 +595,7 @@ class System:
     def parameters(self) -> tuple[sp.Symbol, ...]:
         """Every symbol other than t on which the system depends (masses, lengths, g …)."""
         exprs = [*self.positions, *self.masses, self.potential, *(self.forces or ())]
+        exprs += list(self.constraints)
         free = set().union(*(sp.sympify(e).free_symbols for e in exprs)) - {t}
         return tuple(sorted(free, key=str))
 
@@ -402,18 +608,28 @@ class System:
         M, F = self._plain_equations_of_motion
         solved = self._plain_accelerations if self.dof <= SOLVE_SYMBOLICALLY_UP_TO else None
         power = self._plain_power
+        parameters = self.parameters
+        residuals = None
+        if self.constraints:
+            # Always solved symbolically (q̈ and λ together), stabilised at the rate α.
+            solved, lam = self._plain_stabilised_solution
+            a = self._constraint_rows[0]
+            power = power + (lam.T * a * sp.Matrix(P.qdot))[0]
+            parameters = (*parameters, _ALPHA)
+            residuals = self._plain_constraints
         spec = ModelSpec(
             M=M,
             F=F,
             q=P.q,
             qdot=P.qdot,
-            parameters=self.parameters,
+            parameters=parameters,
             names=P.names,
             solved=solved,
             energy=self._plain_energy_function,
             kinetic=self._plain_kinetic,
             potential=self._plain_potential,
             power=None if is_zero(power) else power,
+            constraints=residuals,
         )
         return generate(spec)
 
@@ -451,12 +667,15 @@ class System:
                     "of the system; draw with the system's own symbols."
                 )
 
-    def compile(self, parameters: Mapping) -> BoundModel:
+    def compile(
+        self, parameters: Mapping, stabilisation: float = DEFAULT_STABILISATION
+    ) -> BoundModel:
         """A numeric model for ``scipy.integrate.solve_ivp``: ``rhs(t, y)``, ``energy``, positions.
 
         ``parameters`` gives a number for every symbol of :attr:`parameters`, keyed by
         symbol or by name. The code is generated once per system; compiling for new
-        values only binds them.
+        values only binds them. With constraints kept by multipliers, ``stabilisation`` is
+        the rate α (1/s) at which a constraint's error is damped (Baumgarte; 0: not at all).
 
         >>> from lagrange_lib.catalogue import simple_pendulum
         >>> model = simple_pendulum().compile({"m": 1, "l": 1, "g": 9.81})
@@ -464,7 +683,46 @@ class System:
         array([ 0.        , -4.70316...])
         """
         values = bind_parameters(self.parameters, parameters)
-        return self._model_code.bind(values, points=self._positions_code.bind(values))
+        points = self._positions_code.bind(values)
+        if self.constraints:
+            values = [*values, _stabilisation_rate(stabilisation)]
+        return self._model_code.bind(values, points=points)
+
+    @cached_property
+    def _constraint_rates(self):
+        """f and ḟ of the holonomic constraints, g of the others, as numbers (for the start)."""
+        a, a_t, holonomic = self._constraint_rows
+        P = self._plain
+        rates = a * sp.Matrix(P.qdot) + a_t
+        checks = [*self._plain_constraints]
+        checks += [rates[k] for k in range(len(holonomic)) if holonomic[k]]
+        return sp.lambdify([t, [*P.q, *P.qdot], self.parameters], checks, "math")
+
+    def _check_start_on_constraints(self, parameters: Mapping, y0: np.ndarray, t0: float):
+        values = bind_parameters(self.parameters, parameters)
+        try:
+            residuals = [float(r) for r in self._constraint_rates(t0, list(y0), values)]
+        except (ValueError, TypeError, ZeroDivisionError):
+            raise StateError(
+                f"the constraints cannot be evaluated at the initial state {y0.tolist()}."
+            ) from None
+        tol = 1e-8 * max(1.0, float(np.max(np.abs(y0))))
+        m = len(self.constraints)
+        holonomic = [k for k in range(m) if self._constraint_rows[2][k]]
+        labels = [*range(m), *holonomic]
+        for i, r in enumerate(residuals):
+            if abs(r) > tol:
+                k = labels[i]
+                what = "its rate a q̇ + a_t" if i >= m else "its residual"
+                fix = (
+                    "give velocities along the constraint"
+                    if i >= m
+                    else "start on the constraint (for a holonomic one, with velocities along it)"
+                )
+                raise StateError(
+                    f"the initial state is off constraint {k} ({self.constraints[k]} = 0): "
+                    f"{what} is {r:.3g} at t = {t0}; {fix}."
+                )
 
     def _bound_positions(self, parameters: Mapping) -> BoundPoints:
         return self._positions_code.bind(bind_parameters(self.parameters, parameters))
@@ -576,13 +834,16 @@ class System:
         method: str = DEFAULT_METHOD,
         rtol: float = DEFAULT_RTOL,
         atol: float = DEFAULT_ATOL,
+        stabilisation: float = DEFAULT_STABILISATION,
         **options,
     ) -> Trajectory:
         """Integrate the motion and return a :class:`~lagrange_lib.numerics.Trajectory`.
 
         ``initial``: a flat sequence [q…, q̇…] or a dict (see :meth:`initial_state`).
         The defaults (DOP853, rtol = atol = 1e-11) keep the energy drift of the double
-        pendulum below 1e-9 over 20 s; other ``solve_ivp`` options pass through.
+        pendulum below 1e-9 over 20 s; other ``solve_ivp`` options pass through. With
+        constraints kept by multipliers the start must satisfy them, ``stabilisation`` damps
+        their error (see :meth:`compile`) and ``Trajectory.constraint_drift`` reports it.
 
         >>> from lagrange_lib.catalogue import simple_pendulum
         >>> p = simple_pendulum()
@@ -591,14 +852,202 @@ class System:
         >>> run.energy_drift < 1e-9
         True
         """
-        model = self.compile(parameters)
-        return _simulate(
-            model, self.initial_state(initial), t_span, t_eval, method, rtol, atol, **options
-        )
+        model = self.compile(parameters, stabilisation)
+        y0 = self.initial_state(initial)
+        if self.constraints:
+            try:
+                t0 = float(np.asarray(t_span, dtype=float).ravel()[0])
+            except (TypeError, ValueError, IndexError):
+                t0 = None  # the integrator's own check names a malformed span
+            if t0 is not None and np.all(np.isfinite(y0)):
+                self._check_start_on_constraints(parameters, y0, t0)
+        return _simulate(model, y0, t_span, t_eval, method, rtol, atol, **options)
 
     def simulate_ensemble(self, parameters: Mapping, initial, t_span, t_eval=None, **options):
         """Integrate many initial states at once (shape (k, 2n)); returns (t, Y[k, 2n, m])."""
         return _simulate_ensemble(self.compile(parameters), initial, t_span, t_eval, **options)
+
+    # --- equilibria and small oscillations ---------------------------------------------------
+
+    @cached_property
+    def _rest_functions(self):
+        """M(q), F(q, 0), −∂F/∂q(q, 0) and −∂F/∂q̇(q, 0) as one numeric function of q."""
+        if self.constraints:
+            raise ConstraintError(
+                "equilibria and normal modes are found for systems without constraints kept by "
+                "multipliers; describe the system with coordinates that satisfy them."
+            )
+        P = self._plain
+        M, F = self._plain_equations_of_motion
+        rest = {v: 0 for v in P.qdot}
+        F0 = F.xreplace(rest)
+        if M.has(t) or F0.has(t):
+            raise LagrangeError(
+                "the equations at rest depend on t explicitly, so there is no equilibrium in "
+                "the coordinates; describe the system in a frame where they do not."
+            )
+        K = -F0.jacobian(P.q)
+        moving = self._velocity_dependent_potential or self.forces is not None
+        moving = moving or not self.is_scleronomic
+        C = -F.jacobian(P.qdot).xreplace(rest) if moving else sp.zeros(self.dof, self.dof)
+        free = [i for i in range(self.dof) if not F0.has(P.q[i])]
+        fn = sp.lambdify([P.q, self.parameters], [M, F0, K, C], "numpy", cse=True)
+        return fn, free
+
+    def _at_rest(self, parameters: Mapping, q) -> tuple[np.ndarray, ...]:
+        fn, _ = self._rest_functions
+        values = bind_parameters(self.parameters, parameters)
+        with np.errstate(all="ignore"):
+            M, F0, K, C = (np.array(x, dtype=float) for x in fn(list(q), values))
+        return M, F0.ravel(), K, C
+
+    def equilibria(self, parameters: Mapping, guesses=None) -> np.ndarray:
+        """The configurations q* where the system can stay at rest, F(q*, q̇ = 0) = 0.
+
+        For L = T − U these are the stationary points of U − T₀, the effective potential
+        (U alone when the system is scleronomic; T₀ brings in the centrifugal term of a
+        rotating frame, as for the bead on the turning hoop). Found numerically from the
+        ``guesses`` (shape (k, n)), by default a grid over [−π, π] in each coordinate; a
+        coordinate on which F does not depend (a free translation) is kept at its guess (0).
+        An angle (F 2π-periodic in it) is reported in (−π, π]. Rows sorted, duplicates removed.
+        """
+        _, free = self._rest_functions
+        n = self.dof
+        bound = [i for i in range(n) if i not in free]
+        starts = self._equilibrium_starts(guesses, bound)
+        values = bind_parameters(self.parameters, parameters)
+        periodic = self._periodic_coordinates(values)
+        found: list[np.ndarray] = []
+        for start in starts:
+            q = np.array(start, dtype=float)
+
+            def residual(x, q=q):
+                q[bound] = x
+                return self._at_rest(parameters, q)[1][bound]
+
+            def jacobian(x, q=q):
+                q[bound] = x
+                return -self._at_rest(parameters, q)[2][np.ix_(bound, bound)]
+
+            if bound:
+                sol = root(residual, q[bound], jac=jacobian, method="hybr")
+                if not sol.success or not np.all(np.isfinite(sol.x)):
+                    continue
+                q[bound] = sol.x
+            if not self._is_equilibrium(parameters, q):
+                continue
+            for i in periodic:
+                q[i] = np.pi - np.mod(np.pi - q[i], 2 * np.pi)
+            if not any(np.allclose(q, other, rtol=0, atol=1e-7) for other in found):
+                found.append(q.copy())
+        found.sort(key=tuple)
+        return np.array(found).reshape(len(found), n)
+
+    def _equilibrium_starts(self, guesses, bound: list[int]) -> np.ndarray:
+        n = self.dof
+        if guesses is not None:
+            try:
+                starts = np.atleast_2d(np.asarray(guesses, dtype=float))
+            except (TypeError, ValueError):
+                raise StateError(
+                    f"guesses must be numbers, shape (k, {n}); got {guesses!r}."
+                ) from None
+            if starts.ndim != 2 or starts.shape[1] != n or not np.all(np.isfinite(starts)):
+                raise StateError(
+                    f"guesses hold one finite configuration of {n} number(s) per row "
+                    f"({', '.join(map(str, self.coordinates))}); got shape {starts.shape}."
+                )
+            return starts
+        k = len(bound)
+        if k <= 3:
+            axis = np.linspace(-np.pi, np.pi, 7)
+            grid = np.array(np.meshgrid(*[axis] * k, indexing="ij")).reshape(k, -1).T
+        else:
+            rng = np.random.default_rng(3)
+            grid = np.vstack([np.zeros(k), rng.uniform(-np.pi, np.pi, (200, k))])
+        starts = np.zeros((len(grid), n))
+        starts[:, bound] = grid
+        return starts
+
+    def _periodic_coordinates(self, values) -> list[int]:
+        """The coordinates in which the equations at rest and M are 2π-periodic (angles)."""
+        fn, _ = self._rest_functions
+        rng = np.random.default_rng(5)
+        out = []
+        for i in range(self.dof):
+            same = True
+            for _ in range(2):
+                q = rng.uniform(-1.0, 1.0, self.dof)
+                shifted = q.copy()
+                shifted[i] += 2 * np.pi
+                with np.errstate(all="ignore"):
+                    a = [np.array(x, dtype=float) for x in fn(list(q), values)[:2]]
+                    b = [np.array(x, dtype=float) for x in fn(list(shifted), values)[:2]]
+                same = same and all(
+                    np.allclose(x, y, rtol=1e-9, atol=1e-12) for x, y in zip(a, b, strict=True)
+                )
+            if same:
+                out.append(i)
+        return out
+
+    def _is_equilibrium(self, parameters, q) -> bool:
+        _, F0, K, _ = self._at_rest(parameters, q)
+        if not (np.all(np.isfinite(F0)) and np.all(np.isfinite(K))):
+            return False
+        return bool(np.max(np.abs(F0), initial=0.0) <= self._rest_tolerance(K, q))
+
+    @staticmethod
+    def _rest_tolerance(K, q) -> float:
+        scale = max(1.0, float(np.max(np.abs(K), initial=0.0)) * max(1.0, float(np.max(np.abs(q)))))
+        return 1e-8 * scale
+
+    def normal_modes(self, parameters: Mapping, equilibrium) -> NormalModes:
+        """The small oscillations about an equilibrium: M₀ δq̈ + K δq = 0  (normal modes).
+
+        ``equilibrium``: the configuration q* (a sequence, or a dict keyed by coordinate), at
+        rest; found, for instance, by :meth:`equilibria`. M₀ = M(q*), K = −∂F/∂q at rest,
+        and K A = ω² M₀ A is solved by ``scipy.linalg.eigh``: the result gives the
+        frequencies (ascending, rad/s), the shapes, and for an unstable equilibrium the
+        growth rates of its unstable directions (see
+        :class:`~lagrange_lib.oscillations.NormalModes`).
+
+        >>> from lagrange_lib.catalogue import double_pendulum
+        >>> modes = double_pendulum().normal_modes(
+        ...     {"m1": 1, "m2": 1, "l1": 1, "l2": 1, "g": 1}, [0, 0])
+        >>> modes.frequencies ** 2       # (2 ∓ √2) g/l
+        array([0.58578644, 3.41421356])
+        """
+        if isinstance(equilibrium, Mapping):
+            missing = [
+                c
+                for c in self.coordinates
+                if c not in equilibrium and str(c.func) not in equilibrium
+            ]
+            if missing:
+                raise StateError(f"no equilibrium value for {', '.join(map(str, missing))}.")
+            equilibrium = [
+                equilibrium[c] if c in equilibrium else equilibrium[str(c.func)]
+                for c in self.coordinates
+            ]
+        q = self._configuration(equilibrium, 0.0)
+        if q.ndim != 1:
+            raise StateError(f"an equilibrium is one configuration of {self.dof} number(s).")
+        M0, F0, K, C = self._at_rest(parameters, q)
+        if not self._is_equilibrium(parameters, q):
+            worst = int(np.argmax(np.abs(F0)))
+            raise StateError(
+                f"{q.tolist()} is not an equilibrium: the generalized force at rest on "
+                f"{self.coordinates[worst]} is {F0[worst]:.3g}, not 0; find one with "
+                "System.equilibria(parameters) and pass it."
+            )
+        if np.max(np.abs(C), initial=0.0) > 1e-9 * max(1.0, float(np.max(np.abs(M0)))):
+            raise LagrangeError(
+                "the linearised equations have terms in δq̇ (gyroscopic forces of a moving "
+                "frame, or velocity-dependent forces such as damping): M₀ δq̈ + C δq̇ + K δq = 0 "
+                "has no normal modes of the form M₀ δq̈ + K δq = 0."
+            )
+        names = tuple(str(c.func) for c in self.coordinates)
+        return normal_modes(M0, K, names, q)
 
     def __repr__(self) -> str:
         return (

@@ -42,6 +42,12 @@ def by_name(values: dict, symbols) -> dict:
 
 def mechanics_n_link(n: int):
     """The n-link pendulum with LagrangesMethod: (M, F, q) with y pointing down."""
+    lm, q = mechanics_n_link_method(n)
+    return lm.mass_matrix, lm.forcing, q
+
+
+def mechanics_n_link_method(n: int):
+    """The n-link pendulum's LagrangesMethod (equations formed) and its coordinates, y down."""
     q = dynamicsymbols(f"q1:{n + 1}")
     m = sp.symbols(f"m1:{n + 1}", positive=True)
     l = sp.symbols(f"l1:{n + 1}", positive=True)
@@ -59,7 +65,7 @@ def mechanics_n_link(n: int):
         prev = P
     lm = LagrangesMethod(Lagrangian(N, *parts), q)
     lm.form_lagranges_equations()
-    return lm.mass_matrix, lm.forcing, q
+    return lm, q
 
 
 def mechanics_pendulum_on_cart():

@@ -24,6 +24,7 @@ FLOORS: dict[str, int] = {
     "equations": 3,
     "constraints": 3,
     "numerics": 3,
+    "oscillations": 3,
     "system": 4,
     "plotting": 5,
     "catalogue": 5,
