@@ -65,13 +65,12 @@ class PlainCoordinates:
         expr = sp.sympify(expr)
         if isinstance(expr, sp.MatrixBase):
             return expr.applyfunc(self.plain)
-        for c in self.coordinates:
-            for order in (3, 4):
-                if expr.has(c.diff(t, order)):
-                    raise LagrangeError(
-                        f"{c.diff(t, order)} appears; Lagrangians and forces may depend on "
-                        f"{c} and its first derivative only."
-                    )
+        for d in expr.atoms(sp.Derivative) if expr.has(sp.Derivative) else ():
+            if d.expr in self.coordinates and d.derivative_count > 2:
+                raise LagrangeError(
+                    f"{d} appears; Lagrangians and forces may depend on "
+                    f"{d.expr} and its first derivative only."
+                )
         return expr.xreplace(self._to_plain)
 
     def unplain(self, expr):

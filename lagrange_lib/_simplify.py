@@ -90,6 +90,8 @@ def is_zero(expr: sp.Expr, values: Callable[[sp.Expr], Iterable[complex]] | None
     expr = sp.sympify(expr)
     if expr == 0:
         return True
+    if expr.is_zero is False:  # the assumptions already know (a positive mass, m a², …)
+        return False
     reduced = tidy(expr)
     if reduced == 0:
         return True

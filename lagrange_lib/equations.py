@@ -129,6 +129,9 @@ def solve_jointly(M: sp.Matrix, F: sp.Matrix, coords: Sequence) -> sp.Matrix:
                 "energy (its row of M is zero), so its acceleration is undetermined. "
                 "Remove it, or give the particle it moves a mass."
             )
+    F = sp.Matrix(F)
+    if all(M[i, j] == 0 for i in range(n) for j in range(n) if i != j):  # diagonal: divide
+        return sp.Matrix(n, F.shape[1], lambda i, k: F[i, k] / M[i, i])
     if n <= 3:
         det = sp.factor_terms(tidy(M.det(method="berkowitz")))
         if is_zero(det):
@@ -137,7 +140,6 @@ def solve_jointly(M: sp.Matrix, F: sp.Matrix, coords: Sequence) -> sp.Matrix:
                 f"{', '.join(map(str, coords))} are not independent; drop one."
             )
         adj = M.adjugate()
-        F = sp.Matrix(F)
         return sp.Matrix(
             n, F.shape[1], lambda i, k: sp.Add(*[adj[i, j] * F[j, k] for j in range(n)]) / det
         )
@@ -209,7 +211,7 @@ def kinetic_energy_parts(
         raise PositionError(f"give one mass per position ({len(rs)}), got {len(masses)}.")
     q, n = plain.q, len(plain.q)
     J = [r.jacobian(q) for r in rs]
-    v0 = [r.diff(t) for r in rs]
+    v0 = [r.applyfunc(lambda e: e.diff(t)) for r in rs]  # elementwise: cheaper than Matrix.diff
 
     def weighted(parts):
         return collect_parameters(sp.Add(*[m * p for m, p in zip(masses, parts, strict=True)]), q)
@@ -247,7 +249,7 @@ def christoffel_forcing(M, b, T0, U, forces, coords) -> sp.Matrix:
         )
     phi = [to_plain(f) for f in _forces_per_coordinate(forces, plain)]
     q, v, n = plain.q, plain.qdot, len(plain.q)
-    dM = [M.diff(qk) for qk in q]
+    dM = [M.applyfunc(lambda e, qk=qk: e.diff(qk) if e.has(qk) else sp.S.Zero) for qk in q]
     rheonomic = M.has(t) or b != sp.zeros(n, 1) or T0 != 0
     F = []
     for a in range(n):
@@ -374,27 +376,29 @@ def energy_function_from_parts(M, T0, U, coords):
 # --- constraints kept with multipliers ----------------------------------------------------
 
 
-def pfaffian_form(constraint, coords) -> tuple[sp.Matrix, sp.Expr, bool]:
+def pfaffian_form(constraint, coords, label: str | None = None) -> tuple[sp.Matrix, sp.Expr, bool]:
     """(a, a_t, holonomic): the constraint as Σ_α a_α(q, t) q̇_α + a_t(q, t) = 0  (§2-7).
 
     A holonomic constraint f(q, t) = 0 (no velocity in it) gives its rate,
     a_α = ∂f/∂q_α and a_t = ∂f/∂t; a Pfaffian one is read off as it stands. ``a`` is a
     1 × n row. Anything else (an acceleration, a velocity squared, a constraint on none of
-    the coordinates) is refused with a :class:`~lagrange_lib.errors.ConstraintError`.
+    the coordinates) is refused with a :class:`~lagrange_lib.errors.ConstraintError` that
+    names the constraint (as ``label`` when given).
     """
     plain, to_plain, back = _plain(coords)
     if isinstance(constraint, sp.Equality):
         constraint = constraint.lhs - constraint.rhs
     given = as_expression(constraint, "constraint")
+    name = label if label is not None else f"{given} = 0"
     g = to_plain(given)
     if g.has(*plain.qddot):
         raise ConstraintError(
-            f"constraint {given} = 0 contains an acceleration; a constraint restricts "
+            f"constraint {name} contains an acceleration; a constraint restricts "
             "positions, f(q, t) = 0, or velocities, Σ a(q, t) q̇ + a_t(q, t) = 0."
         )
     if not g.has(*plain.q, *plain.qdot):
         raise ConstraintError(
-            f"constraint {given} = 0 involves none of the coordinates "
+            f"constraint {name} involves none of the coordinates "
             f"{', '.join(map(str, plain.coordinates))}; drop it or write it in them."
         )
     if not g.has(*plain.qdot):
@@ -403,7 +407,7 @@ def pfaffian_form(constraint, coords) -> tuple[sp.Matrix, sp.Expr, bool]:
     row = sp.Matrix([[sp.diff(g, v) for v in plain.qdot]])
     if row.has(*plain.qdot):
         raise ConstraintError(
-            f"constraint {given} = 0 is not linear in the velocities; a velocity constraint "
+            f"constraint {name} is not linear in the velocities; a velocity constraint "
             "the library keeps with a multiplier is Pfaffian, Σ_α a_α(q, t) q̇_α + a_t(q, t) = 0."
         )
     a_t = g.xreplace({v: 0 for v in plain.qdot})

@@ -177,7 +177,9 @@ class System:
         self.sketch: tuple[Primitive, ...] = tuple(as_sequence(sketch, "sketch"))
         self._check_sketch()  # a malformed sketch is refused now, not at the first figure
         if self.constraints:  # and malformed or dependent constraints now, not at a solve
-            self._check_constraint_rank()
+            self._constraint_rows  # noqa: B018 (reads, and so checks, every constraint)
+            if len(self.constraints) > 1:
+                self._check_constraint_rank()
 
     def _check_positions(self):
         names = {str(c): c for c in self.coordinates}
@@ -435,12 +437,10 @@ class System:
         """(a, a_t, holonomic) on plain symbols: every constraint as a q̇ + a_t = 0."""
         rows, free, kinds = [], [], []
         for k, c in enumerate(self.constraints):
-            try:
-                row, a_t, holonomic = pfaffian_form(c, self.coordinates)
-            except ConstraintError as error:
-                raise ConstraintError(f"constraint {k}: {error}") from None
-            rows.append(self._plain.plain(row))
-            free.append(self._plain.plain(a_t))
+            label = f"{k}, {c} = 0,"
+            row, a_t, holonomic = pfaffian_form(self._plain.plain(c), self._plain, label)
+            rows.append(row)
+            free.append(a_t)
             kinds.append(holonomic)
         a = sp.Matrix.vstack(*rows) if rows else sp.zeros(0, self.dof)
         return a, sp.Matrix(free), tuple(kinds)
@@ -454,14 +454,15 @@ class System:
         """Refuse a constraint whose row a is a combination of the rows before it."""
         a = self._constraint_rows[0]
         symbols = sorted(a.free_symbols, key=str)
+        rows = sp.lambdify(symbols, a, "numpy")
         rng = np.random.default_rng(7)
         best = [0] * a.shape[0]
-        for _ in range(4):
-            values = {s: sp.Float(rng.uniform(0.3, 1.3)) for s in symbols}
-            try:
-                A = np.array(a.xreplace(values).evalf(), dtype=float)
-            except (TypeError, ValueError):
-                continue
+        for _ in range(3):
+            with np.errstate(all="ignore"):
+                try:
+                    A = np.array(rows(*rng.uniform(0.3, 1.3, len(symbols))), dtype=float)
+                except (TypeError, ValueError, ZeroDivisionError):
+                    continue
             if not np.all(np.isfinite(A)):
                 continue
             for k in range(1, A.shape[0] + 1):
@@ -878,18 +879,25 @@ class System:
                 "multipliers; describe the system with coordinates that satisfy them."
             )
         P = self._plain
-        M, F = self._plain_equations_of_motion
         rest = {v: 0 for v in P.qdot}
-        F0 = F.xreplace(rest)
-        if M.has(t) or F0.has(t):
+        q, n = P.q, self.dof
+        if self._velocity_dependent_potential or self.forces is not None:
+            M, F = self._plain_equations_of_motion
+            F0 = F.xreplace(rest)
+            C = -F.jacobian(P.qdot).xreplace(rest)
+        else:
+            # At rest only the parts free of q̇ remain: F₀ = −∂_t b + ∂T₀ − ∂U, and the terms
+            # linear in q̇ (∂_β b_α − ∂_α b_β, the gyroscopic ones) give −∂F/∂q̇.
+            M, b, T0 = self._kinetic_parts
+            U = self._plain_potential
+            F0 = sp.Matrix([-b[i].diff(t) + T0.diff(q[i]) - U.diff(q[i]) for i in range(n)])
+            C = sp.Matrix(n, n, lambda i, j: b[i].diff(q[j]) - b[j].diff(q[i]))
+        if M.has(t) or F0.has(t) or C.has(t):
             raise LagrangeError(
                 "the equations at rest depend on t explicitly, so there is no equilibrium in "
                 "the coordinates; describe the system in a frame where they do not."
             )
-        K = -F0.jacobian(P.q)
-        moving = self._velocity_dependent_potential or self.forces is not None
-        moving = moving or not self.is_scleronomic
-        C = -F.jacobian(P.qdot).xreplace(rest) if moving else sp.zeros(self.dof, self.dof)
+        K = -F0.jacobian(q)
         free = [i for i in range(self.dof) if not F0.has(P.q[i])]
         fn = sp.lambdify([P.q, self.parameters], [M, F0, K, C], "numpy", cse=True)
         return fn, free
