@@ -685,9 +685,15 @@ class System:
         """
         values = bind_parameters(self.parameters, parameters)
         points = self._positions_code.bind(values)
-        if self.constraints:
-            values = [*values, _stabilisation_rate(stabilisation)]
-        return self._model_code.bind(values, points=points)
+        if not self.constraints:
+            return self._model_code.bind(values, points=points)
+        rate = _stabilisation_rate(stabilisation)
+        model = self._model_code.bind([*values, rate], points=points)
+        # The rate is the integrator's, not the system's: parameter_values keeps the system's
+        # own parameters (the figures re-bind them), and the rate is kept beside them.
+        del model.parameter_values[str(_ALPHA)]
+        model.stabilisation = rate
+        return model
 
     @cached_property
     def _constraint_rates(self):

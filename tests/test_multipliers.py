@@ -350,3 +350,15 @@ def test_a_start_off_the_constraint_is_refused():
         skate.simulate({"m": 1, "a": 0.1}, [0, 0, 0, 0, 1, 0], (0, 1))
     with pytest.raises(StateError, match="stabilisation"):
         system.simulate(values, [1.0, 0.5, 0, 0], (0, 1), stabilisation=-1)
+
+
+def test_a_constrained_motion_is_drawn_and_animated_with_the_systems_parameters():
+    from lagrange_lib.plotting import _frames, animate
+
+    system, r, phi = rod_pendulum()
+    values = {"m": 1.0, "g": 9.81, "l": 1.0}
+    run = system.simulate(values, [1.0, 0.5, 0.0, 0.0], (0, 1), stabilisation=2.0)
+    assert run.model.parameter_values == values and run.model.stabilisation == 2.0
+    anim = animate(run, system, frames=3)
+    frames = _frames(anim)  # drawn with the system's parameters, not the integrator's rate
+    assert len(frames) == 3 and all(f.startswith("data:image/png") for f in frames)
