@@ -75,7 +75,15 @@ def collect_parameters(expr: sp.Expr, variables: Iterable[sp.Symbol]) -> sp.Expr
     for term in sp.Add.make_args(expr):
         coeff, shape = term.as_independent(*variables, t, as_Add=False)
         groups[shape] = groups.get(shape, 0) + coeff
-    return sp.Add(*[sp.factor(c) * shape for shape, c in groups.items()])
+    return sp.Add(*[_factor(c) * shape for shape, c in groups.items()])
+
+
+def _factor(coeff: sp.Expr) -> sp.Expr:
+    """The coefficient factored: its common content first (cheap), a full factor if none."""
+    if not coeff.is_Add:
+        return coeff
+    common = sp.factor_terms(coeff)
+    return common if not common.is_Add else sp.factor(coeff)
 
 
 def is_zero(expr: sp.Expr, values: Callable[[sp.Expr], Iterable[complex]] | None = None) -> bool:

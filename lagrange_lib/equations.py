@@ -162,7 +162,7 @@ def solve_accelerations(equations, coords) -> dict:
 
 
 def _dot(u: sp.Matrix, v: sp.Matrix) -> sp.Expr:
-    return tidy((u.T * v)[0])
+    return tidy(sp.Add(*[a * b for a, b in zip(u, v, strict=True)]))
 
 
 def metric_tensor(position, coords) -> sp.Matrix:
@@ -229,6 +229,29 @@ def kinetic_energy_parts(
     return back(M), back(b), back(T0)
 
 
+def _partial(expr: sp.Expr, x: sp.Symbol) -> sp.Expr:
+    """∂expr/∂x, term by term, leaving each term's factors free of x out of the product rule."""
+    if not expr.has(x):
+        return sp.S.Zero
+    if expr.is_Add:
+        return sp.Add(*[_partial(term, x) for term in expr.args])
+    if expr.is_Mul:
+        constant, varying = expr.as_independent(x, as_Add=False)
+        if constant != 1:
+            return constant * varying.diff(x)
+    return expr.diff(x)
+
+
+def _symmetric_partial(M: sp.Matrix, x: sp.Symbol) -> sp.Matrix:
+    """∂M/∂x of a symmetric matrix, each entry above the diagonal differentiated once."""
+    n = M.shape[0]
+    D = sp.zeros(n, n)
+    for i in range(n):
+        for j in range(i, n):
+            D[i, j] = D[j, i] = _partial(M[i, j], x)
+    return D
+
+
 def christoffel_forcing(M, b, T0, U, forces, coords) -> sp.Matrix:
     """F of M q̈ = F, Lagrange's equations of L = ½ q̇ᵀ M q̇ + bᵀ q̇ + T₀ − U with forces Φ::
 
@@ -249,7 +272,7 @@ def christoffel_forcing(M, b, T0, U, forces, coords) -> sp.Matrix:
         )
     phi = [to_plain(f) for f in _forces_per_coordinate(forces, plain)]
     q, v, n = plain.q, plain.qdot, len(plain.q)
-    dM = [M.applyfunc(lambda e, qk=qk: e.diff(qk) if e.has(qk) else sp.S.Zero) for qk in q]
+    dM = [_symmetric_partial(M, qk) for qk in q]
     rheonomic = M.has(t) or b != sp.zeros(n, 1) or T0 != 0
     F = []
     for a in range(n):
