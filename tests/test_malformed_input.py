@@ -1026,3 +1026,60 @@ def test_positions_at_of_arbitrary_input(parameters, q):
 @example(time=1j)
 def test_positions_at_of_arbitrary_time(time):
     succeeds_or_refuses(DRIVEN.positions_at, DRIVEN_GOOD, [0.1], time)
+
+
+# --- System(..., constraints=...) and the modes ----------------------------------------------
+
+#: Pieces of a constraint in q1, q2: positions, velocities, accelerations, junk.
+constraint_pieces = st.sampled_from(
+    [q1, q2, q1 - 1, sp.sin(q1), q1.diff(t), q2.diff(t), q1 * q2.diff(t), t, m, 1, 0]
+)
+
+
+@MEDIUM
+@given(st.one_of(junk, st.lists(junk, max_size=3)))
+def test_system_of_arbitrary_constraints(constraints):
+    """Whatever is passed as constraints, the system is built or a library error says why."""
+    body = Particle(m, sp.Matrix([q1, q2]))
+    succeeds_or_refuses(System, body, (q1, q2), constraints=constraints)
+
+
+@MEDIUM
+@given(st.lists(constraint_pieces, min_size=1, max_size=3), st.integers(2, 3))
+def test_a_constraint_not_linear_in_the_velocities_is_named(pieces, power):
+    """A velocity raised to a power ≥ 2 (or times another velocity) is refused, by number."""
+    body = Particle(m, sp.Matrix([q1, q2]))
+    constraint = sp.Add(*pieces) + q1.diff(t) ** power
+    error = refused(System, body, (q1, q2), constraints=[constraint], error=ConstraintError)
+    assert "not linear in the velocities" in str(error) and "constraint 0" in str(error)
+
+
+@MEDIUM
+@given(st.lists(constraint_pieces, min_size=1, max_size=3), st.floats(-3, 3).filter(bool))
+def test_a_constraint_repeated_with_a_factor_is_named_as_dependent(pieces, factor):
+    """f and c·f (or a·q̇ and c·a·q̇) have proportional rows: the second one is named."""
+    body = Particle(m, sp.Matrix([q1, q2]))
+    first = sp.Add(*pieces)
+    if not first.has(q1, q2):  # no coordinate and no velocity in it: give it one
+        first = first + q1
+    second = sp.Float(factor) * first  # a position constraint or a velocity form, scaled
+    error = refused(System, body, (q1, q2), constraints=[first, second], error=ConstraintError)
+    assert "constraint 1" in str(error) and "not independent" in str(error)
+
+
+@SLOW
+@given(
+    st.one_of(
+        junk,
+        st.lists(st.floats(allow_nan=True, allow_infinity=True), max_size=6),
+        st.lists(st.lists(st.floats(-4, 4), max_size=3), max_size=3),
+    )
+)
+def test_modes_and_equilibria_of_arbitrary_configurations(value):
+    pendulum = _pendulum_for_modes
+    values = {"m": 1.0, "l": 1.0, "g": 9.81}
+    succeeds_or_refuses(pendulum.normal_modes, values, value)
+    succeeds_or_refuses(pendulum.equilibria, values, value)
+
+
+_pendulum_for_modes = simple_pendulum()
