@@ -390,7 +390,7 @@ class BoundModel:
         self.n = code.n
         self.coordinate_names = code.coordinate_names
         self.parameter_values = dict(zip(map(str, code.parameters), values, strict=True))
-        #: The rate (1/s) at which constraints kept with multipliers are held (None: none).
+        #: The rate in 1/s at which constraints kept with multipliers are held, None without.
         self.stabilisation: float | None = None
         self.functions = functions
         self._points = points

@@ -10,7 +10,7 @@ symmetric for forces with a potential). Each eigenvalue ω² > 0 is a mode oscil
 frequency ω; ω² = 0 a neutral direction (a free translation or rotation); ω² < 0 an unstable
 direction, along which a small displacement grows as e^{γ t} with the growth rate γ = √(−ω²).
 
-This module works on numbers only; :meth:`lagrange_lib.System.normal_modes` builds M₀ and K
+This module works on numbers only; :meth:`lagrange_lib.system.System.normal_modes` builds M₀ and K
 from the symbolic equations.
 """
 
@@ -40,8 +40,10 @@ class NormalModes:
         The coordinates' names, the order of the rows of ``shapes``.
     equilibrium : ndarray, shape (n,)
         The configuration q* (at rest).
-    mass_matrix, stiffness : ndarray, shape (n, n)
-        M₀ and K of M₀ δq̈ + K δq = 0.
+    mass_matrix : ndarray, shape (n, n)
+        M₀ of M₀ δq̈ + K δq = 0.
+    stiffness : ndarray, shape (n, n)
+        K of M₀ δq̈ + K δq = 0.
     squared_frequencies : ndarray, shape (n,)
         The eigenvalues ω², ascending: negative ones are unstable directions.
     shapes : ndarray, shape (n, n)
@@ -80,7 +82,7 @@ class NormalModes:
 
     @property
     def stable(self) -> bool:
-        """True when no direction grows (every ω² ≥ 0): a stable equilibrium to first order."""
+        """True when no direction grows (every ω² ≥ 0), a stable equilibrium to first order."""
         return bool(np.all(self.squared_frequencies >= 0))
 
     @property

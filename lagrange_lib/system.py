@@ -480,7 +480,7 @@ class System:
 
     @property
     def constraint_matrix(self) -> tuple[sp.Matrix, sp.Matrix]:
-        """(a, a_t): the constraints as a(q, t) q̇ + a_t(q, t) = 0, a of shape m × n  (§2-7).
+        """The constraints as a(q, t) q̇ + a_t(q, t) = 0, the pair of a (m × n) and a_t  (§2-7).
 
         A holonomic f(q, t) = 0 enters through its rate: a_kα = ∂f_k/∂q_α, a_tk = ∂f_k/∂t.
         """
