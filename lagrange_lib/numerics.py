@@ -596,8 +596,8 @@ class Trajectory:
     energy_drift : float
         The largest size of that error divided by ``characteristic_energy``.
     constraint_drift : float
-        The largest |f(q, t)| or |a q̇ + a_t| of the constraints kept with multipliers along
-        the motion (0 for a system without them).
+        The largest size of the residual f(q, t), or a q̇ + a_t, of the constraints kept with
+        multipliers along the motion (0 for a system without them).
     characteristic_energy : float
         The largest kinetic energy plus the range of the potential along the motion (not h₀,
         which may be zero).

@@ -26,7 +26,7 @@ from .errors import LagrangeError, SingularMassMatrixError
 
 __all__ = ["NormalModes", "normal_modes", "NEUTRAL"]
 
-#: |ω²| below this fraction of the largest |ω²| (or of 1) counts as a neutral direction.
+#: An ω² smaller in size than this fraction of the largest (or of 1) is a neutral direction.
 NEUTRAL = 1e-10
 
 
