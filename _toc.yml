@@ -27,6 +27,7 @@ parts:
           - file: book/applications/exercises_spherical
           - file: book/applications/exercises_cone
           - file: book/applications/exercises_nonholonomic
+          - file: book/applications/exercises_constraint_forces
   - caption: Interactive notebooks
     chapters:
       - file: book/interactive/index
