@@ -49,7 +49,7 @@ from .errors import (
     SingularMassMatrixError,
     StateError,
 )
-from .oscillations import NormalModes
+from .oscillations import EquilibriumBranch, NormalModes
 from .sketch import Circle, Pulley, Rod, Rope, Spring, Support, Track, View
 from .system import Particle, System
 
@@ -86,6 +86,7 @@ __all__ = [
     "pfaffian_form",
     "solve_with_multipliers",
     "NormalModes",
+    "EquilibriumBranch",
     "degrees_of_freedom",
     "independent_constraints",
     "classify_constraint",

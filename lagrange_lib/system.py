@@ -45,6 +45,7 @@ from .errors import (
     LagrangeError,
     LagrangeTypeError,
     MassError,
+    ParameterError,
     PositionError,
     StateError,
 )
@@ -65,7 +66,7 @@ from .numerics import (
 )
 from .numerics import simulate as _simulate
 from .numerics import simulate_ensemble as _simulate_ensemble
-from .oscillations import NormalModes, normal_modes
+from .oscillations import EquilibriumBranch, NormalModes, follow_branches, normal_modes
 from .sketch import Layout, Primitive, View, chain, layout
 
 __all__ = ["Particle", "System", "DEFAULT_STABILISATION"]
@@ -952,6 +953,8 @@ class System:
                 continue
             for i in periodic:
                 q[i] = np.pi - np.mod(np.pi - q[i], 2 * np.pi)
+                if q[i] + np.pi <= 1e-7:  # a root just past π is π, not −π + ε
+                    q[i] = np.pi
             if not any(np.allclose(q, other, rtol=0, atol=1e-7) for other in found):
                 found.append(q.copy())
         found.sort(key=tuple)
@@ -1062,6 +1065,63 @@ class System:
             )
         names = tuple(str(c.func) for c in self.coordinates)
         return normal_modes(M0, K, names, q)
+
+    def equilibrium_branches(
+        self,
+        parameters: Mapping,
+        parameter: str,
+        values,
+        guesses=None,
+        reach: float = 0.5,
+    ) -> list[EquilibriumBranch]:
+        """The equilibria and their normal modes followed through a sweep of one parameter.
+
+        At each of the ``values`` of ``parameter`` (the other parameters as in ``parameters``)
+        the equilibria are found by :meth:`equilibria` (from ``guesses``) and the small
+        oscillations about each by :meth:`normal_modes`. Equilibria of neighbouring values
+        are joined into branches by :func:`~lagrange_lib.oscillations.follow_branches` (within
+        ``reach`` in every coordinate, angles modulo 2π); a branch born at a bifurcation
+        starts from the equilibrium it splits from. Drawn against the parameter, stable
+        pieces solid and unstable ones dashed
+        (:meth:`~lagrange_lib.oscillations.EquilibriumBranch.pieces`), the branches are the
+        bifurcation diagram.
+
+        >>> from lagrange_lib.catalogue import bead_on_rotating_hoop
+        >>> branches = bead_on_rotating_hoop().equilibrium_branches(
+        ...     {"m": 1, "R": 1, "g": 9.81}, "omega", [2.0, 3.0, 3.3, 3.6])
+        >>> branches[0]
+        EquilibriumBranch(omega from 2 to 3.6, 4 point(s): stable, unstable)
+        >>> len(branches)  # the bottom, the top and the two sides born at ω² = g/R
+        4
+        """
+        name = str(parameter)
+        known = [str(p) for p in self.parameters]
+        if name not in known:
+            raise ParameterError(
+                f"cannot sweep {name!r}: it is not a parameter of the system; the parameters "
+                f"are {', '.join(known) or 'none'}."
+            )
+        try:
+            sweep = np.asarray(values, dtype=float)
+        except (TypeError, ValueError):
+            raise ParameterError(f"the values of {name} must be numbers; got {values!r}.") from None
+        if sweep.ndim != 1 or not sweep.size or not np.all(np.isfinite(sweep)):
+            raise ParameterError(
+                f"the values of {name} must be a non-empty sequence of finite numbers; "
+                f"got {values!r}."
+            )
+        if not isinstance(parameters, Mapping):
+            raise ParameterError(
+                f"parameters must be a dict of numbers keyed by name, got {parameters!r}."
+            )
+        fixed = {str(k): v for k, v in parameters.items() if str(k) != name}
+        settings = [{**fixed, name: float(v)} for v in sweep]
+        found = [self.equilibria(p, guesses) for p in settings]
+        modes = [
+            [self.normal_modes(p, q) for q in rows] for p, rows in zip(settings, found, strict=True)
+        ]
+        periodic = self._periodic_coordinates(bind_parameters(self.parameters, settings[0]))
+        return follow_branches(name, sweep, found, modes, periodic, reach)
 
     def __repr__(self) -> str:
         return (

@@ -2,7 +2,8 @@
 
 Oracles: the double pendulum's closed form ω² = (2 ∓ √2) g/l, the triple pendulum against
 ``LagrangesMethod.linearize`` (a first-order system whose eigenvalues are ±iω), the cart's
-ω² = g (M + m)/(M l), and the bead on the turning hoop with its bifurcation at ω² = g/R.
+ω² = g (M + m)/(M l), and the bead on the turning hoop with its bifurcation at ω² = g/R,
+followed through a sweep of ω as branches of equilibria.
 """
 
 from __future__ import annotations
@@ -29,9 +30,11 @@ from lagrange_lib.catalogue import (
 from lagrange_lib.errors import (
     ConstraintError,
     LagrangeError,
+    ParameterError,
     SingularMassMatrixError,
     StateError,
 )
+from lagrange_lib.oscillations import NormalModes, follow_branches, join_branches
 
 
 def test_double_pendulum_frequencies_and_shapes_in_closed_form():
@@ -173,3 +176,95 @@ def test_malformed_equilibria_and_guesses_get_a_state_error(value):
 
 
 _double = double_pendulum()
+
+
+def test_hoop_equilibria_hold_the_top_once_at_every_rate():
+    # A root found just past π was reported as −π + ε beside π: two tops.
+    system = bead_on_rotating_hoop()
+    for spin in np.linspace(0.05, 3.0, 119):
+        found = system.equilibria({"m": 1.0, "R": 1.0, "g": 9.81, "omega": spin}).ravel()
+        assert np.allclose(found, [0.0, np.pi], atol=1e-9), (spin, found)
+
+
+def test_hoop_branches_make_the_pitchfork_of_the_closed_forms():
+    R, g = 1.0, 9.81
+    critical = np.sqrt(g / R)
+    sweep = np.linspace(0.5, 6.0, 56)
+    branches = bead_on_rotating_hoop().equilibrium_branches(
+        {"m": 1.0, "R": R, "g": g}, "omega", sweep
+    )
+    assert [b.parameter for b in branches] == ["omega"] * 4
+    bottom, top, *sides = branches
+    assert np.array_equal(bottom.values, sweep) and np.array_equal(top.values, sweep)
+    assert np.allclose(bottom.configurations, 0, atol=1e-9)
+    assert np.allclose(top.configurations, np.pi, atol=1e-9)
+    # The bottom is stable below ω² = g/R with Ω² = g/R − ω², unstable above with
+    # γ² = ω² − g/R; the top always unstable with γ² = ω² + g/R.
+    assert np.array_equal(bottom.stable, sweep < critical)
+    assert np.allclose(bottom.squared_frequencies[:, 0], g / R - sweep**2, rtol=1e-9)
+    assert not top.stable.any()
+    assert np.allclose(top.squared_frequencies[:, 0], -(g / R + sweep**2), rtol=1e-9)
+    # The two sides are born from the bottom at the last rate below the bifurcation.
+    born = sweep[sweep < critical][-1]
+    for side, sign in zip(sides, (-1, 1), strict=True):
+        assert (
+            side.values[0] == born
+            and side.configurations[0, 0] == bottom.configurations[list(sweep).index(born), 0]
+        )
+        rates, angles = side.values[1:], side.configurations[1:, 0]
+        assert np.array_equal(rates, sweep[sweep > critical])
+        assert np.allclose(angles, sign * np.arccos(g / (R * rates**2)), atol=1e-8)
+        assert side.stable.all()
+        assert np.allclose(
+            side.squared_frequencies[1:, 0], (rates * np.sin(angles)) ** 2, rtol=1e-8
+        )
+    # Cut by stability: the bottom in two pieces that share the point where they meet.
+    stable_piece, unstable_piece = bottom.pieces()
+    assert stable_piece.stable.all() and not unstable_piece.stable[1:].any()
+    assert stable_piece.values[-1] == unstable_piece.values[0] == born
+    assert "stable, unstable" in repr(bottom)
+
+
+def test_join_branches_follows_ends_births_and_angles():
+    # Two equilibria merge and vanish (a fold): both branches end; one far from any point
+    # appears on its own, without a start at the previous value.
+    found = [np.array([[0.0], [0.3]]), np.array([[0.05], [0.2]]), np.array([[2.0]])]
+    assert join_branches(found) == [[(0, 0), (1, 0)], [(0, 1), (1, 1)], [(2, 0)]]
+    # The closest pairs first: 0.18 continues the branch at 0.2, not the one at 0.05.
+    found = [np.array([[0.05], [0.2]]), np.array([[0.18], [0.1]])]
+    assert join_branches(found) == [[(0, 0), (1, 1)], [(0, 1), (1, 0)]]
+    # An angle passing −π continues the branch at π when the coordinate is periodic.
+    found = [np.array([[np.pi - 0.01]]), np.array([[-np.pi + 0.01]])]
+    assert join_branches(found, periodic=[0]) == [[(0, 0), (1, 0)]]
+    assert join_branches(found) == [[(0, 0)], [(1, 0)]]
+    assert join_branches(found, reach=0.001, periodic=[0]) == [[(0, 0)], [(1, 0)]]
+
+
+def test_branch_angles_are_continued_and_pieces_cover_every_point():
+    def modes(w2):
+        return NormalModes(
+            ("q",), np.zeros(1), np.eye(1), w2 * np.eye(1), np.array([w2]), np.eye(1)
+        )
+
+    found = [np.array([[np.pi - 0.01]]), np.array([[-np.pi + 0.01]]), np.array([[-np.pi + 0.03]])]
+    (branch,) = follow_branches(
+        "a", [1, 2, 3], found, [[modes(1.0)], [modes(-1.0)], [modes(1.0)]], [0]
+    )
+    assert np.allclose(branch.configurations.ravel(), [np.pi - 0.01, np.pi + 0.01, np.pi + 0.03])
+    pieces = branch.pieces()
+    assert [p.values.tolist() for p in pieces] == [[1.0], [1.0, 2.0], [2.0, 3.0]]
+    assert [bool(p.stable[-1]) for p in pieces] == [True, False, True]
+
+
+def test_equilibrium_branches_refuse_a_bad_sweep():
+    system = bead_on_rotating_hoop()
+    fixed = {"m": 1.0, "R": 1.0, "g": 9.81}
+    with pytest.raises(ParameterError, match=r"cannot sweep 'Omega'.*R, g, m, omega"):
+        system.equilibrium_branches(fixed, "Omega", [1.0, 2.0])
+    for bad in ([], [[1.0, 2.0]], [1.0, np.nan], "fast"):
+        with pytest.raises(ParameterError, match="the values of omega"):
+            system.equilibrium_branches(fixed, "omega", bad)
+    with pytest.raises(ParameterError, match="dict of numbers"):
+        system.equilibrium_branches([1.0, 1.0, 9.81], "omega", [1.0])
+    with pytest.raises(ParameterError, match="parameter g has no numeric value"):
+        system.equilibrium_branches({"m": 1.0, "R": 1.0}, "omega", [1.0])
