@@ -19,6 +19,7 @@ parts:
           - file: book/applications/spring
           - file: book/applications/two_body
           - file: book/applications/atwood
+          - file: book/applications/small_oscillations
       - file: book/applications/exercises
         sections:
           - file: book/applications/exercises_moving_support
