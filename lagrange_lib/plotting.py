@@ -104,10 +104,13 @@ def _png_with_text_sizes(fig) -> str | None:
     """A notebook's PNG of a figure, made as the inline backend makes it, with text_metadata.
 
     Like the inline backend: nothing for an empty figure, the figure's own dpi and colours,
-    ``bbox_inches="tight"``, base64 text.
+    ``bbox_inches="tight"``, base64 text; stored as an indexed PNG of 256 colours.
     """
     if not fig.axes and not fig.lines:
         return None
+    from PIL import Image
+
+    metadata = text_metadata(fig)
     buffer = io.BytesIO()
     fig.canvas.print_figure(
         buffer,
@@ -116,9 +119,13 @@ def _png_with_text_sizes(fig) -> str | None:
         facecolor=fig.get_facecolor(),
         edgecolor=fig.get_edgecolor(),
         bbox_inches="tight",
-        metadata=text_metadata(fig),
+        metadata=metadata,
     )
-    return base64.b64encode(buffer.getvalue()).decode("ascii")
+    # A figure of lines and text needs few colours: stored indexed (256), it weighs about a
+    # third of the full-colour PNG, and the page loads that much less.
+    buffer.seek(0)
+    indexed = _palette_png(Image.open(buffer), metadata, colors=256)
+    return indexed.removeprefix("data:image/png;base64,")
 
 
 def _record_text_sizes() -> None:

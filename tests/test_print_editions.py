@@ -148,7 +148,9 @@ def test_pdfs_typeset_without_latex_errors_or_missing_glyphs(pdfs):
         # XeLaTeX drops a character its font lacks (φ, ∂, ≤ ...) with only this line.
         missing = sorted(set(re.findall(r"Missing character: There is no (.) ", log)))
         assert not missing, f"{edition}: characters without a glyph: {missing}"
-        undefined = re.findall(r"Reference `([^']+)' on page \d+ undefined", log)
+        # TeX breaks its log at 79 characters: a long warning is read with its lines joined.
+        joined = re.sub(r"(?m)^(.{79})\n", r"\1", log)
+        undefined = re.findall(r"Reference `([^']+)' on page \d+ undefined", joined)
         assert not undefined, f"{edition}: undefined references {sorted(set(undefined))[:8]}"
     counts = {edition: page_count(pdf) for edition, pdf in pdfs.items()}
     print("\npages:", counts)

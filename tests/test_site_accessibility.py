@@ -59,12 +59,15 @@ _VOID = {"area", "base", "br", "col", "embed", "hr", "img", "input", "link", "me
 
 
 def path_like(alt: str, src: str) -> bool:
-    """Alt text that is empty, a path or a file name rather than a sentence."""
+    """Alt text that is empty, a path or a file name rather than a sentence.
+
+    A sentence may hold a slash (2/3, rad/s) between its words; a path holds no space.
+    """
     alt = alt.strip()
     name = Path(src.split("?")[0]).name
     return (
         not alt
-        or "/" in alt
+        or ("/" in alt and " " not in alt)
         or alt.lower().endswith((".png", ".svg", ".jpg", ".jpeg", ".gif"))
         or alt == name
         or alt == Path(name).stem
