@@ -72,6 +72,7 @@ sphinx:
     editions: book/_ext
     numbering: book/_ext
     page_weight: book/_ext
+    live_views: book/_ext
     search: book/_ext
     accessibility: book/_ext
   extra_extensions:

@@ -763,6 +763,25 @@ class System:
             )
         return q
 
+    @property
+    def model_spec(self) -> ModelSpec:
+        """M q̈ = F and what is evaluated along a motion, on plain symbols, as ``compile`` has it.
+
+        With constraints kept by multipliers its parameters end with the stabilisation rate
+        (see :meth:`compile`). The JavaScript of a live view is generated from it.
+        """
+        return self._model_code.spec
+
+    def drawn_points(self) -> tuple[Layout, tuple, tuple]:
+        """(layout, points, sizes) of the sketch on plain symbols, for a renderer of its own.
+
+        ``points``: the N particles' positions, then the sketch's other points (as vectors
+        of the system's dimension, in the plain symbols of :attr:`model_spec`); ``sizes``:
+        the sketch's radii. ``layout`` indexes both (:class:`~lagrange_lib.sketch.Layout`).
+        """
+        moving = tuple(self._plain.plain(r) for r in self._layout.moving)
+        return self._layout, (*self._plain_positions, *moving), self._layout.sizes
+
     def drawing(self, parameters: Mapping):
         """(layout, drawn points) for figures: the sketch flattened and its points bound.
 

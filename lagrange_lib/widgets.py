@@ -28,7 +28,7 @@ from .errors import LagrangeError, StateError
 from .numerics import Trajectory, bind_parameters, simulate
 from .plotting import ConfigurationDrawing, book_style, text_metadata
 
-__all__ = ["Explorer", "explore", "slider_range", "is_angle"]
+__all__ = ["Explorer", "explore", "slider_range", "slider_spec", "is_angle"]
 
 
 def slider_range(value: float, *, angle: bool = False) -> tuple[float, float, float]:
@@ -53,7 +53,7 @@ def is_angle(system, coordinate) -> bool:
     )
 
 
-def _spec(name: str, spec, *, angle: bool = False) -> tuple[float, float, float, float]:
+def slider_spec(name: str, spec, *, angle: bool = False) -> tuple[float, float, float, float]:
     """(value, min, max, step) from a number or a tuple (min, max[, value[, step]])."""
     try:
         if isinstance(spec, tuple | list):
@@ -184,9 +184,9 @@ class Explorer:
             raise LagrangeError(f"explore: parameters must be a dict, got {parameters!r}.")
         specs = {str(k): v for k, v in parameters.items()}
         # Names, completeness and unknown keys are checked as for compile().
-        bind_parameters(self.system.parameters, {k: _spec(k, v)[0] for k, v in specs.items()})
+        bind_parameters(self.system.parameters, {k: slider_spec(k, v)[0] for k, v in specs.items()})
         return {
-            name: _slider(name, f"${tex_name(name)}$", *_spec(name, spec))
+            name: _slider(name, f"${tex_name(name)}$", *slider_spec(name, spec))
             for name, spec in specs.items()
         }
 
@@ -195,7 +195,7 @@ class Explorer:
             raise StateError(f"explore: initial must be a dict, got {initial!r}.")
         specs = {self.system.state_name(k): v for k, v in initial.items()}
         angles = {str(c.func): is_angle(self.system, c) for c in self.system.coordinates}
-        values = {k: _spec(k, v, angle=angles.get(k, False)) for k, v in specs.items()}
+        values = {k: slider_spec(k, v, angle=angles.get(k, False)) for k, v in specs.items()}
         # Unknown names and missing coordinates are refused as System.initial_state does.
         self.system.initial_state({k: v[0] for k, v in values.items()})
         sliders = {}

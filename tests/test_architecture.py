@@ -26,10 +26,12 @@ FLOORS: dict[str, int] = {
     "numerics": 3,
     "oscillations": 3,
     "system": 4,
+    "javascript": 4,
     "plotting": 5,
     "catalogue": 5,
     "widgets": 6,
     "checking": 6,
+    "live": 7,
 }
 #: Third-party packages allowed only from a floor up: {package: lowest floor}.
 HEAVY = {

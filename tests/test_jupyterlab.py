@@ -5,7 +5,8 @@ book/interactive (so that nothing is saved into the book). Each notebook is open
 headless chromium, all its cells are run, the first slider of the first explorer is moved
 with the keyboard, and the test asserts that the explorer's figure changed and that no
 error output appeared; then the notebook's recorded animation is played with its Play
-button. The server is stopped whatever the outcome.
+button, and each live view of the notebook is advanced by a second through its page
+interface. The server is stopped whatever the outcome.
 """
 
 from __future__ import annotations
@@ -180,6 +181,19 @@ def test_notebook_runs_and_its_slider_redraws_the_figure(lab, name):
             arg=[frame.element_handle(), still],
             timeout=10_000,
         )
+        # The live view (lagrange_lib.live) runs its own runtime inside the notebook's output.
+        page.wait_for_function("() => window.lagrangeLive && window.lagrangeLive.ids().length > 0")
+        for view_id in page.evaluate("lagrangeLive.ids()"):
+            out = page.evaluate(
+                """(id) => { const v = lagrangeLive.get(id); v.pause(); v.set({});
+                    const out = v.advance(1); v.draw(); return {t: out.t, drift: v.drift(),
+                    finite: out.state.every(Number.isFinite)}; }""",
+                view_id,
+            )
+            assert out["t"] == 1 and out["finite"] and out["drift"] < 1e-6, (name, view_id, out)
+        canvas = page.locator(".jp-Notebook:visible .lagrange-live canvas").first
+        canvas.scroll_into_view_if_needed()
+        assert canvas.bounding_box()["width"] > 100
         assert not errors, f"{name}: page errors {errors}"
     finally:
         page.close()
