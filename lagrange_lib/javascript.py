@@ -132,12 +132,19 @@ def _function(fn: FunctionSpec, n: int, canon, printer, power=None) -> list[str]
         lines += [f"out[{2 * n}] = {r};" for r in tail]
         return [f"function {fn.name}(t, y, out) {{", *head, *_body(assignments, lines), "}"]
     if fn.kind == "linear":
+        # M and F are filled in arrays made once, beside the function (no allocation per call).
         lines = [f"out[{i}] = {v};" for i, v in enumerate(canon.v)]
-        lines.append(f"const _M = new Float64Array([{', '.join(results[: n * n])}]);")
-        lines.append(f"const _F = new Float64Array([{', '.join(results[n * n :])}]);")
+        lines += [f"_M[{i}] = {r};" for i, r in enumerate(results[: n * n])]
+        lines += [f"_F[{i}] = {r};" for i, r in enumerate(results[n * n :])]
         lines.append(f"lib.solve(_M, _F, {n}, out, {n});")
         lines += [f"out[{2 * n}] = {r};" for r in tail]
-        return [f"function {fn.name}(t, y, out) {{", *head, *_body(assignments, lines), "}"]
+        return [
+            f"const _M = new Float64Array({n * n}), _F = new Float64Array({n});",
+            f"function {fn.name}(t, y, out) {{",
+            *head,
+            *_body(assignments, lines),
+            "}",
+        ]
     if len(results) == 1 and fn.name in ("energy", "power"):
         return [
             f"function {fn.name}(t, y) {{",

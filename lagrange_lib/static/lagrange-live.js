@@ -714,6 +714,8 @@ border-radius:4px;background:transparent;color:var(--ll-fg);cursor:pointer}
 
   const api = {
     version: VERSION,
+    // The runtime's integrator and linear solve, for benchmarks and tests of their own.
+    integrator: { Dopri: Dopri, lib: lib },
     ids: function () { return Object.keys(views).filter((id) => document.body.contains(views[id].root)); },
     get: function (id) {
       if (!(id in views)) throw new Error("no live view " + id + " on this page; the views are " + api.ids().join(", "));
