@@ -176,7 +176,7 @@ def generate_javascript(
 
     Raises
     ------
-    ParameterError
+    lagrange_lib.errors.ParameterError
         For an expression JavaScript cannot compute (an undefined function, a symbol that
         is neither coordinate nor parameter, a function without a JavaScript counterpart,
         a complex number), naming it and the fix.

@@ -75,7 +75,7 @@ class LiveView:
 
     @property
     def html(self) -> str:
-        """The view's block: its container, its settings as JSON, its generated module."""
+        """The view's block (its container, its settings as JSON, its generated module)."""
         settings = json.dumps(self.settings, separators=(",", ":")).replace("</", "<\\/")
         return (
             f'<div class="lagrange-live" id="lagrange-live-{self.id}" role="group" '
@@ -160,9 +160,10 @@ def live(
 
     Raises
     ------
-    LagrangeError
+    lagrange_lib.errors.LagrangeError
         For a slider range, tolerance, window, twin or id that cannot be used, a parameter
-        missing or unknown, and (``ParameterError``) a system JavaScript cannot express.
+        missing or unknown, and (as its ``ParameterError``) a system JavaScript cannot
+        express.
     """
     if not isinstance(system, System):
         raise LagrangeError(f"live shows a System, got {type(system).__name__}.")

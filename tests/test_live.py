@@ -23,6 +23,7 @@ from lagrange_lib import Particle, System, catalogue, coordinates
 from lagrange_lib.errors import LagrangeError, ParameterError, StateError
 from lagrange_lib.javascript import generate_javascript
 from lagrange_lib.live import live, runtime_source, unicode_name
+from lagrange_lib.system import DEFAULT_STABILISATION
 
 
 def pendulum_view(**options):
@@ -134,6 +135,7 @@ SYSTEMS = {
     "two-body": (lambda: kepler(), {"m1": 1.0, "m2": 0.5, "k": 0.5},
                  [0.0, 0.0, 1.0, 0.0, 0.1, 0.0, 0.0, 1.0]),
     "chain": (lambda: catalogue.n_link_pendulum(4), None, [0.5, -0.3, 0.2, 0.1, 0, 0, 0, 0]),
+    "kept-rod": (lambda: kept_rod(), {"m": 1.0, "l": 1.0, "g": 9.81}, [1.0, 0.8, 0.0, 0.5]),
 }  # fmt: skip
 
 
@@ -141,6 +143,14 @@ def kepler() -> System:
     """The two-body problem with the attraction U = −k/r of its page."""
     r = coordinates("X Y r phi")[2]
     return catalogue.two_body(potential=-sp.Symbol("k", positive=True) / r)
+
+
+def kept_rod() -> System:
+    """The pendulum in (r, φ) with its rod r − l = 0 kept by a multiplier (stabilised)."""
+    r, phi = coordinates("r phi")
+    m, l, g = sp.symbols("m l g", positive=True)
+    bob = sp.Matrix([r * sp.sin(phi), r * sp.cos(phi)])
+    return System([Particle(m, bob)], (r, phi), -m * g * bob[1], constraints=[r - l])
 
 
 def _system(name):
@@ -169,6 +179,13 @@ def page(tmp_path_factory):
     blocks.append(
         live(falling, {"m": 1.0, "k": 1.0}, {"r": 1.0, "phi": 0.0}, id="falling",
              autoplay=False).html
+    )  # fmt: skip
+    # Two free bodies started on top of each other: M = diag(M, M, μ, μ r²) is singular at
+    # r = 0, and with four coordinates the runtime meets it in its linear solve.
+    free = catalogue.two_body(potential=0)
+    blocks.append(
+        live(free, {"m1": 1.0, "m2": 1.0}, {"X": 0, "Y": 0, "r": (0.0, 1.0, 0.0), "phi": 0},
+             id="singular", autoplay=False).html
     )  # fmt: skip
     # The generated factories, also as globals, so that the test can call them directly.
     direct = "".join(
@@ -205,7 +222,9 @@ def test_the_generated_functions_agree_with_the_python_ones(page, name):
     if name == "two-body":
         states[:, 2] = rng.uniform(0.5, 2.0, size=6)  # r > 0
     times = rng.uniform(0, 3, size=6)
-    values = [params[str(p)] for p in system.parameters]
+    # The generated factory takes the model's parameters: a system with constraints kept by
+    # multipliers has the stabilisation rate last, which compile() sets to its default.
+    values = [params.get(p, DEFAULT_STABILISATION) for p in _view(name).model.parameters]
     got = tab.evaluate(
         """([name, values, states, times, work]) => {
             const lib = {solve: function (M, F, n, out, offset) {
@@ -313,6 +332,23 @@ def test_a_motion_that_blows_up_stops_with_a_message(page):
               colours.add(d[i] + ',' + d[i + 1] + ',' + d[i + 2]); return colours.size; }"""
     )
     assert drawn > 1
+    assert not errors
+
+
+@slow
+def test_a_singular_mass_matrix_is_said_on_the_view(page):
+    tab, errors = page
+    message = tab.locator("#lagrange-live-singular .ll-message")
+    assert message.is_visible()
+    assert "the mass matrix is singular" in message.inner_text()
+    # Moving the bodies apart with the r slider gives a motion again.
+    slider = tab.locator("#singular-s-r")
+    slider.focus()
+    for _ in range(20):
+        slider.press("ArrowRight")
+    assert message.inner_text() == ""
+    out = tab.evaluate("lagrangeLive.get('singular').advance(1)")
+    assert out["t"] == 1 and all(np.isfinite(out["state"]))
     assert not errors
 
 

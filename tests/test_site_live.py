@@ -219,5 +219,19 @@ def test_a_reader_moves_the_pendulum_on_the_website(built_site):
     _reader_uses_the_pendulum(built_site)
 
 
+def test_the_views_follow_the_dark_mode(built_site):
+    with serve(built_site) as url, browser() as b:
+        page, problems = open_page(b, f"{url}/book/interactive/spring.html")
+        corner = """() => { const c = document.querySelector('#lagrange-live-spring canvas');
+            lagrangeLive.get('spring').draw();
+            return Array.from(c.getContext('2d').getImageData(1, 1, 1, 1).data.slice(0, 3)); }"""
+        page.evaluate("document.documentElement.dataset.theme = 'light'")
+        light = page.evaluate(corner)
+        page.evaluate("document.documentElement.dataset.theme = 'dark'")
+        dark = page.evaluate(corner)
+        assert sum(light) > 600 and sum(dark) < 150, (light, dark)  # white, then near black
+        assert not problems, problems
+
+
 def test_a_reader_moves_the_pendulum_in_the_student_edition(student_site):
     _reader_uses_the_pendulum(student_site)
