@@ -235,3 +235,19 @@ def test_the_views_follow_the_dark_mode(built_site):
 
 def test_a_reader_moves_the_pendulum_in_the_student_edition(student_site):
     _reader_uses_the_pendulum(student_site)
+
+
+def test_a_view_in_a_closed_solution_waits_until_it_is_opened(built_site):
+    with serve(built_site) as url, browser() as b:
+        page, problems = open_page(b, f"{url}/book/applications/exercises_moving_support.html")
+        view = page.locator("#lagrange-live-kapitza")
+        page.wait_for_timeout(600)
+        assert not view.is_visible()
+        assert page.evaluate("lagrangeLive.get('kapitza').t") == 0  # plays, but off screen
+        solution = view.locator("xpath=ancestor::div[contains(@class,'solution')][1]")
+        solution.locator(".toggle-button").click()
+        view.locator("canvas").first.scroll_into_view_if_needed()
+        page.wait_for_function("lagrangeLive.get('kapitza').t > 0.2", timeout=10_000)
+        width = view.locator("canvas").first.bounding_box()["width"]
+        assert width > 150  # sized when it appeared, not at its hidden size
+        assert not problems, problems

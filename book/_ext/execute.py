@@ -62,9 +62,14 @@ def toc_notebooks() -> list[Path]:
 
 
 def library_hash() -> str:
-    """A digest of every source file of the library (names and contents)."""
+    """A digest of every source file of the library (names and contents).
+
+    The Python modules, and the live views' runtime (``static/*.js``), which a live view's
+    output carries and the site serves.
+    """
     digest = hashlib.sha256()
-    for path in sorted((ROOT / "lagrange_lib").rglob("*.py")):
+    library = ROOT / "lagrange_lib"
+    for path in sorted([*library.rglob("*.py"), *library.glob("static/*.js")]):
         digest.update(str(path.relative_to(ROOT)).encode())
         digest.update(path.read_bytes())
     return digest.hexdigest()

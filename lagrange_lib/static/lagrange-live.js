@@ -361,6 +361,13 @@ border-radius:4px;background:transparent;color:var(--ll-fg);cursor:pointer}
     observer.observe(document.documentElement, { attributes: true, attributeFilter: ["data-theme", "class"] });
     observer.observe(document.body, { attributes: true, attributeFilter: ["data-jp-theme-light"] });
     if (window.ResizeObserver) new ResizeObserver(function () { self.resize(); self.draw(); }).observe(this.root);
+    this.visible = !window.IntersectionObserver;  // else, once the observer has looked
+    if (window.IntersectionObserver) {
+      new IntersectionObserver(function (entries) {
+        self.visible = entries[entries.length - 1].isIntersecting;
+        if (self.visible && self.playing) self.loop();
+      }).observe(this.root);
+    }
     this.resize();
   };
 
@@ -425,8 +432,15 @@ border-radius:4px;background:transparent;color:var(--ll-fg);cursor:pointer}
     };
     include(0, this.start);
     try {
+      // Sampled at 60 times of the window from the dense output (a step may overshoot it).
       const rough = new Dopri(this.model.fns.rhs, 0, this.motion.solver.y, 1e-5, 1e-5);
-      for (let i = 0; i < 300 && rough.t < this.config.window; i++) { rough.step(); include(rough.t, rough.y); }
+      const y = new Float64Array(rough.m), end = this.config.duration || this.config.window;
+      for (let k = 1, steps = 0; k <= 60 && steps < 300; k++) {
+        const T = end * k / 60;
+        while (rough.t < T && steps < 300) { rough.step(); steps++; }
+        rough.at(Math.min(T, rough.t), y);
+        include(T, y);
+      }
     } catch (error) { /* the frame of the start alone; the real run reports the failure */ }
     const cx = (box[0] + box[1]) / 2, cy = (box[2] + box[3]) / 2;
     const half = Math.max(box[1] - box[0], box[3] - box[2]) / 2 * 1.15 + 0.05;
@@ -471,11 +485,18 @@ border-radius:4px;background:transparent;color:var(--ll-fg);cursor:pointer}
     if (this.config.duration && this.motion.now >= this.config.duration) { this.reset(); }
     this.playing = true;
     this.playButton.textContent = "Pause"; this.playButton.setAttribute("aria-pressed", "true");
+    this.loop();
+  };
+
+  /* The animation loop, while playing and on screen (a view scrolled away or in a closed
+   * box costs nothing; it goes on from where it was when it comes back). */
+  View.prototype.loop = function () {
+    if (this.raf) return;
     let last = null;
     const self = this;
     const tick = function (now) {
-      if (!self.playing) return;
-      if (!document.body.contains(self.root)) { self.playing = false; return; }  // output replaced
+      if (!self.playing || !self.visible) { self.raf = null; return; }
+      if (!document.body.contains(self.root)) { self.playing = false; self.raf = null; return; }  // output replaced
       let dt = last === null ? 1 / 60 : Math.min((now - last) / 1000, 1 / 20);
       last = now;
       const end = self.config.duration;
@@ -494,6 +515,7 @@ border-radius:4px;background:transparent;color:var(--ll-fg);cursor:pointer}
   View.prototype.pause = function () {
     this.playing = false;
     if (this.raf) cancelAnimationFrame(this.raf);
+    this.raf = null;
     this.playButton.textContent = "Play"; this.playButton.setAttribute("aria-pressed", "false");
   };
 
@@ -524,12 +546,30 @@ border-radius:4px;background:transparent;color:var(--ll-fg);cursor:pointer}
     ctx.setTransform(1, 0, 0, 1, 0, 0);
     ctx.fillStyle = this.colour("bg"); ctx.fillRect(0, 0, W, H);
     if (!this.motion || !this.frame) return;
+    this.follow(this.motion);
     const f = this.frame, k = unit / (2 * f.half), down = this.config.sketch.yDown;
     const X = (x) => W / 2 + (x - f.cx) * k;
     const Y = (y) => (down ? H / 2 + (y - f.cy) * k : H / 2 - (y - f.cy) * k);
     const lw = unit / 320;
     if (this.twin) this.drawSystem(ctx, this.twin, X, Y, k, lw, true);
     this.drawSystem(ctx, this.motion, X, Y, k, lw, false);
+  };
+
+  /* Widen the frame when a point of the drawing leaves it (a body that drifts away). */
+  View.prototype.follow = function (motion) {
+    const f = this.frame, p = this.pointBuffer;
+    this.model.fns.points(motion.now, motion.state, p);
+    const box = [f.cx - f.half, f.cx + f.half, f.cy - f.half, f.cy + f.half];
+    let out = false;
+    for (let i = 0; i < this.info.points; i++) {
+      if (Math.abs(p[2 * i] - f.cx) > f.half || Math.abs(p[2 * i + 1] - f.cy) > f.half) out = true;
+      this.extend(box, p[2 * i], p[2 * i + 1], 0);
+    }
+    if (out) {
+      this.trace = [];  // drawn in the old frame's pixels
+      this.frame = { cx: (box[0] + box[1]) / 2, cy: (box[2] + box[3]) / 2,
+        half: Math.max(box[1] - box[0], box[3] - box[2]) / 2 * 1.15 };
+    }
   };
 
   View.prototype.drawSystem = function (ctx, motion, X, Y, k, lw, ghost) {
