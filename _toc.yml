@@ -1,5 +1,7 @@
-# Table of contents: one entry per section of the source chapter, in its order,
-# then the applications and exercises, the interactive notebooks and the reference pages.
+# Table of contents: one entry per section of the source chapter, in its order (under
+# Lagrange's equations: Hamilton's principle, the conservation laws and how to set up a
+# Lagrangian, which the chapter uses without a section of their own), then the applications
+# and exercises, the interactive notebooks and the reference pages.
 format: jb-book
 root: book/intro
 parts:
@@ -9,6 +11,10 @@ parts:
       - file: book/coordinates
       - file: book/virtual_work
       - file: book/lagrange_equations
+        sections:
+          - file: book/hamilton_principle
+          - file: book/conservation_laws
+          - file: book/setting_up
       - file: book/metric_tensor
       - file: book/constraints
   - caption: Applications and exercises
