@@ -130,7 +130,8 @@ sphinx:
         processHtmlClass: "tex2jax_process|mathjax_process|math|output_area"
     # The PDFs (make pdf): the index by makeindex (xindy is not in the TeX set); unicode-math's
     # \varphi spelled as the letter in PDF bookmarks; ✔ and ✘ (the self-checks' verdicts) from
-    # the regular FreeSerif, whose bold face lacks ✘.
+    # the regular FreeSerif, whose bold face lacks ✘; the exercises' grade ★, which FreeFont
+    # lacks, as the math font's star.
     latex_use_xindy: false
     # No domain indices in print (the API page is the module index; sphinx-proof labels its
     # theorems with the document name None, so its index would point nowhere).
@@ -142,6 +143,7 @@ sphinx:
         \newfontfamily\verdictfont{FreeSerif}[BoldFont=FreeSerif]
         \newunicodechar{✔}{{\verdictfont\symbol{"2714}}}
         \newunicodechar{✘}{{\verdictfont\symbol{"2718}}}
+        \newunicodechar{★}{\ensuremath{\star}}
     # Widgets run live in JupyterLab; the static site shows figures and animations instead
     # and loads no widget JavaScript from other hosts.
     nb_ipywidgets_js: {}

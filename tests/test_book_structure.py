@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import ast
 import json
+import re
 from pathlib import Path
 
 import pytest
@@ -143,3 +144,39 @@ def test_the_setup_cell_is_folded_so_the_page_opens_with_its_text(path: Path):
             f"{path.name}: the set-up cell (the first code cell, with the imports) is not tagged "
             "hide-input or remove-input, so the page opens with code"
         )
+
+
+#: An exercise's opening line: its title, then its grade of one to three stars.
+GRADED_EXERCISE = re.compile(r"^```\{exercise\} (?P<title>\S.*?) (?P<stars>★{1,3})$")
+
+
+def exercise_openings() -> list[tuple[str, str]]:
+    """(where, opening line) of every exercise in the book's pages."""
+    found = []
+    for path in book_pages():
+        if path.suffix == ".ipynb":
+            cells = json.loads(path.read_text())["cells"]
+            texts = ["".join(c["source"]) for c in cells if c["cell_type"] == "markdown"]
+        else:
+            texts = [path.read_text()]
+        for text in texts:
+            for line in text.splitlines():
+                if line.startswith("```{exercise}"):
+                    found.append((str(path.relative_to(BOOK)), line))
+    return found
+
+
+def test_every_exercise_is_titled_and_graded():
+    """Each exercise says what it is about and how hard it is: "Title ★★" (see the legend)."""
+    openings = exercise_openings()
+    assert len(openings) >= 59
+    bad = [f"{where}: {line!r}" for where, line in openings if not GRADED_EXERCISE.match(line)]
+    assert not bad, "exercises without a title and a grade of ★ to ★★★:\n" + "\n".join(bad)
+    grades = {len(GRADED_EXERCISE.match(line)["stars"]) for _, line in openings}
+    assert grades == {1, 2, 3}
+
+
+def test_the_exercises_page_explains_the_grades():
+    legend = (BOOK / "applications" / "exercises.md").read_text()
+    for stars in ("★", "★★", "★★★"):
+        assert f"| {stars} |" in legend
