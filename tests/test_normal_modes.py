@@ -268,3 +268,80 @@ def test_equilibrium_branches_refuse_a_bad_sweep():
         system.equilibrium_branches([1.0, 1.0, 9.81], "omega", [1.0])
     with pytest.raises(ParameterError, match="parameter g has no numeric value"):
         system.equilibrium_branches({"m": 1.0, "R": 1.0}, "omega", [1.0])
+
+
+def test_guesses_choose_the_equilibria_found():
+    system = _double
+    values = {"m1": 1, "m2": 1, "l1": 1, "l2": 1, "g": 9.81}
+    assert np.allclose(system.equilibria(values, guesses=[[0.2, -0.1]]), [[0.0, 0.0]], atol=1e-9)
+    both = system.equilibria(values, guesses=[[0.2, 3.0], [3.0, 0.1]])
+    assert np.allclose(both, [[0.0, np.pi], [np.pi, 0.0]], atol=1e-9)
+    # One row of n numbers is one guess.
+    assert np.allclose(system.equilibria(values, guesses=[3.1, 3.1]), [[np.pi, np.pi]], atol=1e-9)
+
+
+@pytest.mark.parametrize(
+    ("guesses", "message"),
+    [
+        ("far", r"guesses must be numbers, shape \(k, 2\); got 'far'"),
+        (
+            [[0.0, 1.0, 2.0]],
+            r"of 2 number\(s\) per row \(phi1\(t\), phi2\(t\)\); got shape \(1, 3\)",
+        ),
+        ([[0.0, np.nan]], r"one finite configuration of 2 number\(s\).*got shape \(1, 2\)"),
+        (np.zeros((2, 2, 2)), r"one finite configuration of 2 number\(s\).*got shape \(2, 2, 2\)"),
+    ],
+)
+def test_malformed_guesses_are_named(guesses, message):
+    values = {"m1": 1, "m2": 1, "l1": 1, "l2": 1, "g": 9.81}
+    with pytest.raises(StateError, match=message):
+        _double.equilibria(values, guesses=guesses)
+
+
+def test_default_starts_find_every_equilibrium_of_a_chain():
+    # Up to three coordinates the starts are a grid over [−π, π]; beyond, random starts and the
+    # zero configuration. A chain of n links rests with each link up or down: 2ⁿ equilibria.
+    for n in (3, 4):
+        chain = n_link_pendulum(n)
+        values = {str(p): 1.0 for p in chain.parameters} | {"g": 9.81}
+        found = chain.equilibria(values)
+        assert len(found) == 2**n, (n, found)
+        absolute = np.cumsum(found, axis=1)  # each link's angle from the vertical
+        assert np.allclose(np.cos(absolute) ** 2, 1, atol=1e-9)
+
+
+def test_only_angles_are_reported_in_minus_pi_to_pi():
+    # A spring pendulum on a rail: the mass rests at x = 4 (a length, not wrapped into
+    # (−π, π]) with the rod hanging, an angle found at 2π and reported as 0.
+    x, phi = coordinates("x phi")
+    m, k, g = sp.symbols("m k g", positive=True)
+    cart = sp.Matrix([x, 0])
+    bob = cart + sp.Matrix([sp.sin(phi), -sp.cos(phi)])
+    system = System(
+        [Particle(m, cart), Particle(m, bob)], (x, phi), k / 2 * (x - 4) ** 2 + m * g * bob[1]
+    )
+    values = {"m": 1.0, "k": 10.0, "g": 9.81}
+    found = system.equilibria(values, guesses=[[4.5, 2 * np.pi + 0.1]])
+    assert np.allclose(found, [[4.0, 0.0]], atol=1e-9)
+    assert np.allclose(system.equilibria(values, guesses=[[3.5, 3.0]]), [[4.0, np.pi]], atol=1e-9)
+
+
+def test_branches_follow_the_guesses_and_join_within_reach():
+    system = bead_on_rotating_hoop()
+    fixed = {"m": 1.0, "R": 1.0, "g": 9.81}
+    # From the bottom alone only the bottom is found, at every rate.
+    (bottom,) = system.equilibrium_branches(fixed, "omega", [1.0, 2.0], guesses=[[0.1]])
+    assert np.allclose(bottom.configurations, 0, atol=1e-9)
+    # The side equilibrium arccos(g/(R ω²)) moves from 0.29 to 0.91 between ω = 3.2 and 4:
+    # farther than the default reach (0.5), so two branches; with reach=1, one.
+    sides = [[0.5], [-0.5]]
+    apart = system.equilibrium_branches(fixed, "omega", [3.2, 4.0], guesses=sides)
+    joined = system.equilibrium_branches(fixed, "omega", [3.2, 4.0], guesses=sides, reach=1.0)
+    assert [len(b.values) for b in apart] == [1, 1, 1, 1]
+    assert [len(b.values) for b in joined] == [2, 2]
+    assert np.allclose(
+        sorted(np.abs(b.configurations[-1, 0]) for b in joined), [np.arccos(9.81 / 16)] * 2
+    )
+    # A sweep of one value is a branch of one point per equilibrium.
+    single = system.equilibrium_branches(fixed, "omega", [5.0])
+    assert sorted(len(b.values) for b in single) == [1, 1, 1, 1]
