@@ -1,7 +1,8 @@
 # Table of contents: one entry per section of the source chapter, in its order (under
 # Lagrange's equations: Hamilton's principle, the conservation laws and how to set up a
-# Lagrangian, which the chapter uses without a section of their own), then the applications
-# and exercises, the interactive notebooks and the reference pages.
+# Lagrangian, which the chapter uses without a section of their own; under the kinds of
+# constraint: non-holonomic constraints and integrability, beyond the chapter), then the
+# applications and exercises, the interactive notebooks and the reference pages.
 format: jb-book
 root: book/intro
 parts:
@@ -17,6 +18,8 @@ parts:
           - file: book/setting_up
       - file: book/metric_tensor
       - file: book/constraints
+        sections:
+          - file: book/nonholonomic
   - caption: Applications and exercises
     chapters:
       - file: book/applications/index
