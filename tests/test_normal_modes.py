@@ -345,3 +345,19 @@ def test_branches_follow_the_guesses_and_join_within_reach():
     # A sweep of one value is a branch of one point per equilibrium.
     single = system.equilibrium_branches(fixed, "omega", [5.0])
     assert sorted(len(b.values) for b in single) == [1, 1, 1, 1]
+
+
+def test_a_pendulum_in_a_wind_rests_where_tan_phi_is_the_force_over_the_weight():
+    # Not symmetric about 0: the rests are φ* = arctan(F/(m g)) and φ* − π, each reported in
+    # (−π, π] whatever turn the guess is on, and φ* − π is not taken for the top.
+    (phi,) = coordinates("phi")
+    m, g, F = sp.symbols("m g F", positive=True)
+    bob = sp.Matrix([sp.sin(phi), -sp.cos(phi)])
+    system = System([Particle(m, bob)], (phi,), m * g * bob[1], forces=[sp.Matrix([F, 0])])
+    values = {"m": 1.0, "g": 9.81, "F": 9.81 * np.tan(0.5)}
+    assert np.allclose(system.equilibria(values).ravel(), [0.5 - np.pi, 0.5], atol=1e-9)
+    for turns in (-1, 1, 2):
+        again = system.equilibria(
+            values, guesses=[[0.4 + 2 * np.pi * turns], [-2.5 + 2 * np.pi * turns]]
+        )
+        assert np.allclose(again.ravel(), [0.5 - np.pi, 0.5], atol=1e-9), turns
