@@ -180,3 +180,115 @@ def test_the_exercises_page_explains_the_grades():
     legend = (BOOK / "applications" / "exercises.md").read_text()
     for stars in ("★", "★★", "★★★"):
         assert f"| {stars} |" in legend
+
+
+def files_in(node) -> list[str]:
+    """The files named in a part of _toc.yml, in order, nested sections included."""
+    if isinstance(node, list):
+        return [f for item in node for f in files_in(item)]
+    if isinstance(node, dict):
+        own = [node["file"]] if "file" in node else []
+        return own + [f for key, value in node.items() if key != "file" for f in files_in(value)]
+    return []
+
+
+def chapter_pages() -> list[str]:
+    """The pages listed under the caption "The chapter" of _toc.yml, nested sections included."""
+    toc = yaml.safe_load((ROOT / "_toc.yml").read_text())
+    (part,) = [p for p in toc["parts"] if p.get("caption") == "The chapter"]
+    return files_in(part["chapters"])
+
+
+#: Chapter pages that do not open and close this way yet: book/constraints is being split, and
+#: its parts (book/constraints and any book/nonholonomic page) get their intro and summary with
+#: the split. The lead removes this set when the split is merged.
+NOT_YET = {"book/constraints", "book/nonholonomic"}
+
+#: The longest opening paragraph, in characters of its source with the line breaks as spaces:
+#: about three lines of 120 characters (the intros have 289 to 341 now), so that a fourth line
+#: fails.
+INTRO_MAX = 400
+
+#: The line under a title that names the section of the source a page follows.
+SOURCE_NOTE = re.compile(r"^\*Sections? [^*]+ of the source\.\*$")
+EQ_LABEL = re.compile(r"\$\$\s*\((eq-[^)\s]+)\)")
+EQ_CITATION = re.compile(r"\{eq\}`([^`]+)`")
+
+
+def chapter_notebooks() -> list[Path]:
+    """The chapter's pages (notebooks all), but those of NOT_YET."""
+    entries = [e for e in chapter_pages() if not e.startswith(tuple(NOT_YET))]
+    return [ROOT / f"{e}.ipynb" for e in entries]
+
+
+def markdown_sources(path: Path) -> list[str]:
+    cells = json.loads(path.read_text())["cells"]
+    return ["".join(c["source"]) for c in cells if c["cell_type"] == "markdown"]
+
+
+def opening_paragraph(first_cell: str) -> str:
+    """The first paragraph after the title (and the source note under it, if there is one)."""
+    lines = first_cell.splitlines()
+    titles = [k for k, line in enumerate(lines) if line.startswith("# ")]
+    assert titles, "the first markdown cell has no title line '# ...'"
+    paragraphs = "\n".join(lines[titles[0] + 1 :]).split("\n\n")
+    paragraphs = [p.strip() for p in paragraphs if p.strip()]
+    if paragraphs and SOURCE_NOTE.match(paragraphs[0]):
+        paragraphs = paragraphs[1:]
+    return paragraphs[0] if paragraphs else ""
+
+
+def labels_outside_solutions(sources: list[str]) -> set[str]:
+    """The equation labels a page defines in its text, not in a (gated) solution.
+
+    A solution is dropped from the student edition, and a citation of its equation would break.
+    """
+    labels, inside = set(), False
+    for source in sources:
+        opening = source.lstrip()
+        if opening.startswith("```{solution-start}"):
+            inside = True
+        elif opening.startswith("```{solution-end}"):
+            inside = False
+        elif not inside:
+            labels |= set(EQ_LABEL.findall(source))
+    return labels
+
+
+def test_the_chapter_pages_are_found():
+    pages = chapter_notebooks()
+    assert len(pages) >= 7 and all(p.is_file() for p in pages), pages
+    assert ROOT / "book/hamilton_principle.ipynb" in pages  # a nested section counts
+
+
+@pytest.mark.parametrize("path", chapter_notebooks(), ids=lambda p: str(p.relative_to(BOOK)))
+def test_a_chapter_page_opens_with_what_it_shows(path: Path):
+    """After the title, a short paragraph (about three lines) says what the chapter page shows."""
+    intro = opening_paragraph(markdown_sources(path)[0])
+    assert intro, f"{path.name}: no paragraph after the title"
+    assert not re.match(r"(\$\$|```|:::|#|[-*+] |\d+\. |\||\(sec-)", intro), (
+        f"{path.name}: the page opens with {intro[:40]!r}, not with a paragraph of prose"
+    )
+    length = len(" ".join(intro.split()))
+    assert 100 <= length <= INTRO_MAX, (
+        f"{path.name}: the opening paragraph has {length} characters; say what the page shows "
+        f"in about three lines (100 to {INTRO_MAX} characters)"
+    )
+
+
+@pytest.mark.parametrize("path", chapter_notebooks(), ids=lambda p: str(p.relative_to(BOOK)))
+def test_a_chapter_page_ends_with_a_summary_of_its_equations(path: Path):
+    """The last markdown cell is '## Summary', citing three or more of the page's own equations."""
+    sources = markdown_sources(path)
+    summary = sources[-1].strip()
+    assert summary.startswith("## Summary\n"), (
+        f"{path.name}: the last markdown cell is not a '## Summary': {summary[:60]!r}"
+    )
+    cited = EQ_CITATION.findall(summary)
+    assert len(cited) >= 3, f"{path.name}: the summary cites {len(cited)} equations, not 3 or more"
+    defined = labels_outside_solutions(sources)
+    foreign = sorted(set(cited) - defined)
+    assert not foreign, (
+        f"{path.name}: the summary cites {foreign}, not equations of this page's text "
+        "(defined elsewhere, or only inside a solution)"
+    )
