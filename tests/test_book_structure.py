@@ -199,11 +199,6 @@ def chapter_pages() -> list[str]:
     return files_in(part["chapters"])
 
 
-#: Chapter pages that do not open and close this way yet: book/constraints is being split, and
-#: its parts (book/constraints and any book/nonholonomic page) get their intro and summary with
-#: the split. The lead removes this set when the split is merged.
-NOT_YET = {"book/constraints", "book/nonholonomic"}
-
 #: The longest opening paragraph, in characters of its source with the line breaks as spaces:
 #: about three lines of 120 characters (the intros have 289 to 341 now), so that a fourth line
 #: fails.
@@ -216,9 +211,8 @@ EQ_CITATION = re.compile(r"\{eq\}`([^`]+)`")
 
 
 def chapter_notebooks() -> list[Path]:
-    """The chapter's pages (notebooks all), but those of NOT_YET."""
-    entries = [e for e in chapter_pages() if not e.startswith(tuple(NOT_YET))]
-    return [ROOT / f"{e}.ipynb" for e in entries]
+    """The chapter's pages (notebooks all)."""
+    return [ROOT / f"{e}.ipynb" for e in chapter_pages()]
 
 
 def markdown_sources(path: Path) -> list[str]:
