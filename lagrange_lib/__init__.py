@@ -17,12 +17,14 @@ from .coordinates import (
     cartesian,
     check_coordinates,
     coordinates,
+    cross_z,
     cylindrical,
     dotted,
     lines,
     polar,
     spherical,
     t,
+    total_time_derivative,
 )
 from .equations import (
     christoffel_forcing,
@@ -59,6 +61,8 @@ __all__ = [
     "check_coordinates",
     "dotted",
     "lines",
+    "total_time_derivative",
+    "cross_z",
     "cartesian",
     "polar",
     "cylindrical",

@@ -12,15 +12,14 @@ writes them.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import sympy as sp
 
-from .coordinates import as_sequence, check_coordinates, t
+from .coordinates import as_sequence, check_coordinates, t, total_time_derivative
 from .errors import CoordinateError, LagrangeError
 
-__all__ = ["PlainCoordinates", "total_time_derivative", "plain_or_functions"]
+__all__ = ["PlainCoordinates", "plain_or_functions"]
 
 
 @dataclass(frozen=True)
@@ -83,14 +82,6 @@ class PlainCoordinates:
     def time_derivative(self, expr):
         """d/dt of a plain expression in q, q̇, t (chain rule, nothing evaluated as a function)."""
         return total_time_derivative(expr, self.q, self.qdot, self.qddot)
-
-
-def total_time_derivative(expr, q: Sequence, qdot: Sequence, qddot: Sequence):
-    """d f/dt = Σ_α (∂f/∂q_α q̇_α + ∂f/∂q̇_α q̈_α) + ∂f/∂t, on plain symbols."""
-    total = sp.diff(expr, t)
-    for a, v, acc in zip(q, qdot, qddot, strict=True):
-        total += sp.diff(expr, a) * v + sp.diff(expr, v) * acc
-    return total
 
 
 def plain_or_functions(coords) -> tuple[tuple, PlainCoordinates | None]:

@@ -32,6 +32,8 @@ __all__ = [
     "lines",
     "Lines",
     "tex_name",
+    "total_time_derivative",
+    "cross_z",
     "cartesian",
     "polar",
     "cylindrical",
@@ -202,6 +204,87 @@ def dotted(expr):
         replace[f.diff(t)] = sp.Symbol(rf"\dot{{{name}}}", real=True)
     out = expr.xreplace({k: v for k, v in replace.items() if expr.has(k)})
     return out.xreplace({f: sp.Symbol(tex_name(str(f.func)), real=True) for f in functions})
+
+
+def total_time_derivative(expr, q, qdot, qddot):
+    r"""d f/dt = Σ_α (∂f/∂q_α q̇_α + ∂f/∂q̇_α q̈_α) + ∂f/∂t: the chain rule on plain symbols.
+
+    For an expression f(q, q̇, t) written with plain symbols standing for the coordinates,
+    their velocities and their accelerations: the derivative along a motion, with nothing
+    evaluated as a function of t (sympy's ``diff(t)`` does this by itself for coordinates
+    that are functions of t).
+
+    Parameters
+    ----------
+    expr : sympy expression or Matrix
+        f(q, q̇, t).
+    q, qdot, qddot : sequence of sympy.Symbol
+        The symbols standing for q_α, q̇_α and q̈_α, in the same order and of one length.
+
+    Returns
+    -------
+    sympy expression or Matrix
+        df/dt, in the same symbols.
+
+    Raises
+    ------
+    lagrange_lib.errors.LagrangeError
+        If the three sequences differ in length.
+    lagrange_lib.errors.LagrangeTypeError
+        If one of them is not a sequence.
+
+    >>> import sympy as sp
+    >>> q, v, a = sp.symbols("q v a")
+    >>> total_time_derivative(v**2 / 2 + t * q, [q], [v], [a])
+    a*v + q + t*v
+    """
+    q, qdot, qddot = (
+        as_sequence(seq, name) for seq, name in ((q, "q"), (qdot, "qdot"), (qddot, "qddot"))
+    )
+    if not len(q) == len(qdot) == len(qddot):
+        raise LagrangeError(
+            f"give one velocity and one acceleration per coordinate: q has {len(q)} symbols, "
+            f"qdot {len(qdot)} and qddot {len(qddot)}."
+        )
+    total = sp.diff(expr, t)
+    for a, v, acc in zip(q, qdot, qddot, strict=True):
+        total += sp.diff(expr, a) * v + sp.diff(expr, v) * acc
+    return total
+
+
+def cross_z(a, b):
+    """(a × b)_z = a_x b_y − a_y b_x: the z component of the cross product of two plane vectors.
+
+    The torque of a force b applied at a, or the angular momentum of a momentum b at a,
+    about the origin of the plane.
+
+    Parameters
+    ----------
+    a, b : sequence of two sympy expressions or numbers
+        Plane vectors (x, y), such as a 2 x 1 Matrix.
+
+    Returns
+    -------
+    sympy expression or number
+
+    Raises
+    ------
+    lagrange_lib.errors.PositionError
+        If a vector does not have two components.
+
+    >>> import sympy as sp
+    >>> x, y, Fx, Fy = sp.symbols("x y F_x F_y")
+    >>> cross_z([x, y], [Fx, Fy])
+    -F_x*y + F_y*x
+    """
+    vectors = [as_sequence(v, name) for v, name in ((a, "a"), (b, "b"))]
+    for v, name in zip(vectors, "ab", strict=True):
+        if len(v) != 2:
+            raise PositionError(
+                f"cross_z takes plane vectors: {name} has {len(v)} components, not 2."
+            )
+    (ax, ay), (bx, by) = vectors
+    return ax * by - ay * bx
 
 
 def tex_name(name: str) -> str:

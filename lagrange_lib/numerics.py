@@ -42,7 +42,13 @@ from sympy.printing.numpy import NumPyPrinter
 from sympy.printing.pycode import PythonCodePrinter
 
 from .coordinates import t
-from .errors import LagrangeError, ParameterError, SingularMassMatrixError, StateError
+from .errors import (
+    LagrangeError,
+    LagrangeTypeError,
+    ParameterError,
+    SingularMassMatrixError,
+    StateError,
+)
 
 __all__ = [
     "ModelSpec",
@@ -55,6 +61,7 @@ __all__ = [
     "generate_points",
     "simulate",
     "simulate_ensemble",
+    "crossing",
     "bind_parameters",
     "SOLVE_SYMBOLICALLY_UP_TO",
     "DEFAULT_METHOD",
@@ -759,6 +766,84 @@ def simulate(
         raise LagrangeError(f"the integration failed: {sol.message}")
     n = model.n
     return _trajectory(model, sol.t, sol.y[: 2 * n], sol.y[2 * n :], sol)
+
+
+class _Crossing:
+    """The event y_k(t) = level, as ``solve_ivp`` reads one (see :func:`crossing`)."""
+
+    terminal = False
+
+    def __init__(self, index: int, level: float, direction: int):
+        self.index, self.level, self.direction = index, level, direction
+
+    def __call__(self, time, y) -> float:
+        return y[self.index] - self.level
+
+    def __repr__(self) -> str:
+        sense = {1: ", upwards", -1: ", downwards", 0: ""}[self.direction]
+        return f"crossing(y[{self.index}] = {self.level}{sense})"
+
+
+def crossing(index: int, level: float = 0.0, direction: int = 0) -> _Crossing:
+    """The event y_k(t) = level: when one component of the state passes a value.
+
+    For ``simulate(..., events=...)`` (and ``System.simulate``, which passes it on to
+    ``solve_ivp``). The state is y = [q_1 … q_n, q̇_1 … q̇_n], so ``index`` k < n watches the
+    coordinate q_(k+1) and n + k its velocity: ``crossing(0)`` is the coordinate's passage
+    through zero, ``crossing(n, direction=-1)`` its turning point at a maximum (q̇ passing
+    from + to −). The solver finds each time by root finding on its dense output, to the
+    integration's accuracy; they are in ``trajectory.solution.t_events`` and the states there
+    in ``trajectory.solution.y_events``, one array per event in the order given.
+
+    Parameters
+    ----------
+    index : int
+        Which component of y, from 0.
+    level : float, optional
+        The value it crosses (default 0).
+    direction : {0, 1, -1}, optional
+        +1 keeps the upward crossings only, −1 the downward ones, 0 both (the default).
+
+    Returns
+    -------
+    callable
+        ``event(t, y) = y[index] − level``, with the ``direction`` attribute ``solve_ivp``
+        reads; it does not stop the integration.
+
+    Raises
+    ------
+    lagrange_lib.errors.LagrangeTypeError
+        If ``index`` is not an integer.
+    lagrange_lib.errors.StateError
+        If ``index`` is negative, ``level`` is not a finite number or ``direction`` is not
+        0, 1 or −1.
+
+    Notes
+    -----
+    A start exactly on the level (a release at rest, watched on its velocity) is reported as
+    a crossing at the first time, as ``solve_ivp`` does for any event.
+
+    >>> from lagrange_lib.catalogue import simple_pendulum
+    >>> p = simple_pendulum()
+    >>> run = p.simulate({"m": 1, "l": 1, "g": 9.81}, [0.1, 0.0], (0, 3), events=crossing(0))
+    >>> [round(float(s), 4) for s in run.solution.t_events[0][:2]]  # a quarter period, 3 quarters
+    [0.5018, 1.5055]
+    """
+    if isinstance(index, bool) or not isinstance(index, int | np.integer):
+        raise LagrangeTypeError(
+            f"crossing: index must be an integer (which component of the state), got {index!r}."
+        )
+    if index < 0:
+        raise StateError(f"crossing: index must be 0 or more, got {index}.")
+    try:
+        level = float(level)
+    except (TypeError, ValueError):
+        raise StateError(f"crossing: level must be a number, got {level!r}.") from None
+    if not math.isfinite(level):
+        raise StateError(f"crossing: level must be finite, got {level}.")
+    if direction not in (0, 1, -1):
+        raise StateError(f"crossing: direction must be 0, 1 or -1, got {direction!r}.")
+    return _Crossing(int(index), level, int(direction))
 
 
 def simulate_ensemble(

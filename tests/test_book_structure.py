@@ -180,3 +180,91 @@ def test_the_exercises_page_explains_the_grades():
     legend = (BOOK / "applications" / "exercises.md").read_text()
     for stars in ("★", "★★", "★★★"):
         assert f"| {stars} |" in legend
+
+
+#: The tags under which a cell's code is not shown on the page (removed, or folded away).
+CODE_NOT_SHOWN = {"remove-input", "remove-cell", "hide-input"}
+#: The tag of a shown cell whose function or class definition is what its page teaches. Use it
+#: sparingly: a helper that only serves the page goes into lagrange_lib or a hidden cell.
+LESSON = "lesson"
+#: Expected exceptions, to be removed when their work is merged: a page relative to book/, or
+#: one cell of a page as "page#cell-id". constraints.ipynb is being split into pages of their
+#: own by another engineer; the Kapitza exercise of the moving support (its two code cells)
+#: is being rewritten by the lead.
+NOT_YET = {
+    "constraints.ipynb",
+    "applications/exercises_moving_support.ipynb#cell-41",
+    "applications/exercises_moving_support.ipynb#cell-42",
+}
+
+
+def shown_code_problems(cell: dict) -> list[str]:
+    """What a shown code cell must not hold: top-level definitions (unless a lesson), asserts.
+
+    A definition is a function or a class at the top of the cell; an assert is any ``assert``
+    outside a definition (in a loop too). Verification goes into a cell of its own tagged
+    remove-input, a helper into lagrange_lib or a hidden cell.
+    """
+    source = "".join(cell["source"])
+    code = "\n".join(
+        line for line in source.splitlines() if not line.lstrip().startswith(("%", "!"))
+    )
+    tree = ast.parse(code)
+    problems = []
+    if LESSON not in cell["metadata"].get("tags", []):
+        for node in tree.body:
+            if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef | ast.ClassDef):
+                problems.append(f"defines {node.name} (line {node.lineno})")
+
+    def asserts(node) -> list[int]:
+        if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef | ast.ClassDef | ast.Lambda):
+            return []
+        found = [node.lineno] if isinstance(node, ast.Assert) else []
+        for child in ast.iter_child_nodes(node):
+            found += asserts(child)
+        return found
+
+    problems += [f"asserts (line {line})" for line in asserts(tree)]
+    return problems
+
+
+def _not_yet(path: Path):
+    name = str(path.relative_to(BOOK))
+    marks = [pytest.mark.xfail(reason=f"{name} is in NOT_YET")] if name in NOT_YET else []
+    return pytest.param(path, marks=marks, id=name)
+
+
+@pytest.mark.parametrize("path", [_not_yet(p) for p in notebooks()])
+def test_shown_code_defines_no_helper_and_verifies_nothing(path: Path):
+    """A shown code cell computes and shows; it defines no helper and holds no assert.
+
+    Shown means not tagged remove-input, remove-cell or hide-input. A helper used by two pages
+    belongs in lagrange_lib (with its test), one used by a page alone in a hidden cell; a cell
+    that verifies is tagged remove-input, and a cell that computes a result keeps the result
+    shown and moves its asserts into a remove-input cell after it. The tag ``lesson`` lets a
+    definition show where the definition is what the page teaches.
+    """
+    name = str(path.relative_to(BOOK))
+    bad = []
+    for k, cell in enumerate(json.loads(path.read_text())["cells"]):
+        if cell["cell_type"] != "code" or f"{name}#{cell.get('id')}" in NOT_YET:
+            continue
+        if CODE_NOT_SHOWN & set(cell["metadata"].get("tags", [])):
+            continue
+        bad += [f"cell {k} ({cell.get('id')}): {p}" for p in shown_code_problems(cell)]
+    assert not bad, f"{name}: shown code cells with a helper or a check:\n" + "\n".join(bad)
+
+
+def test_the_shown_code_check_sees_definitions_and_asserts():
+    def cell(source, *tags):
+        return {"cell_type": "code", "source": source, "metadata": {"tags": list(tags)}}
+
+    assert shown_code_problems(cell("x = 1\nx")) == []
+    assert shown_code_problems(cell("def f():\n    assert True\n")) == ["defines f (line 1)"]
+    assert shown_code_problems(cell("class A:\n    pass\n")) == ["defines A (line 1)"]
+    assert shown_code_problems(cell("def f():\n    assert True\n", LESSON)) == []
+    assert shown_code_problems(
+        cell("%matplotlib inline\nfor k in range(2):\n    assert k < 2")
+    ) == ["asserts (line 2)"]
+    # A lambda or a function nested in a definition is not a top-level helper.
+    assert shown_code_problems(cell("sorted([2, 1], key=lambda v: -v)")) == []

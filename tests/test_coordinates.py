@@ -74,3 +74,45 @@ def test_lines_puts_one_equation_per_line_and_cuts_long_sums_between_terms():
     assert latex.startswith(r"$\displaystyle \begin{aligned}") and latex.endswith(r"\end{aligned}$")
     short = lines({sp.Symbol("x"): 1}, sp.Eq(sp.Symbol("y"), 2))
     assert short.latex_rows() == ["x &= 1", "y &= 2"]
+
+
+def test_total_time_derivative_is_the_chain_rule_on_plain_symbols():
+    # Against sympy's own d/dt of the same expression written with functions of t.
+    from lagrange_lib import total_time_derivative
+
+    q1, q2 = coordinates("q1 q2")
+    Q = sp.symbols("Q1 Q2", real=True)
+    V = sp.symbols("V1 V2", real=True)
+    A = sp.symbols("A1 A2", real=True)
+    back = {**dict(zip(Q, (q1, q2), strict=True))}
+    back |= {v: q.diff(t) for v, q in zip(V, (q1, q2), strict=True)}
+    back |= {a: q.diff(t, 2) for a, q in zip(A, (q1, q2), strict=True)}
+    f = V[0] ** 2 * sp.cos(Q[1]) + t * Q[0] * V[1] + sp.exp(t) * Q[1] ** 3
+    by_chain_rule = total_time_derivative(f, Q, V, A).xreplace(back)
+    by_sympy = f.xreplace(back).diff(t)
+    assert sp.simplify(by_chain_rule - by_sympy) == 0
+    # A Matrix is differentiated entry by entry; a function of t alone gives its derivative.
+    column = total_time_derivative(sp.Matrix([Q[0] * V[0], sp.sin(t)]), Q, V, A)
+    assert column == sp.Matrix([V[0] ** 2 + Q[0] * A[0], sp.cos(t)])
+    with pytest.raises(LagrangeError, match="q has 2 symbols, qdot 1"):
+        total_time_derivative(f, Q, V[:1], A)
+    with pytest.raises(LagrangeTypeError, match="qdot must be a list"):
+        total_time_derivative(f, Q, "V1 V2", A)
+
+
+def test_cross_z_is_the_torque_about_the_origin():
+    from lagrange_lib import PositionError, cross_z
+
+    x, y, fx, fy = sp.symbols("x y F_x F_y", real=True)
+    # The z component of the 3-d cross product, by sympy's own Matrix.cross.
+    full = sp.Matrix([x, y, 0]).cross(sp.Matrix([fx, fy, 0]))
+    assert sp.expand(cross_z(sp.Matrix([x, y]), [fx, fy]) - full[2]) == 0
+    assert full[0] == full[1] == 0
+    # A radial force has no torque; a unit tangential push at r = 2 has torque 2.
+    phi = sp.Symbol("phi", real=True)
+    e_r, e_phi = [sp.cos(phi), sp.sin(phi)], [-sp.sin(phi), sp.cos(phi)]
+    assert sp.simplify(cross_z([2 * c for c in e_r], e_r)) == 0
+    assert sp.simplify(cross_z([2 * c for c in e_r], e_phi)) == 2
+    assert cross_z([1.0, 2.0], [3.0, 4.0]) == -2.0
+    with pytest.raises(PositionError, match="b has 3 components"):
+        cross_z([x, y], [fx, fy, 0])

@@ -320,3 +320,46 @@ def test_resample_gives_the_same_motion():
     again = run.resample(times)
     direct = s.simulate(PENDULUM, [1.0, 0], (0, 5), t_eval=times)
     assert np.allclose(again.q, direct.q, atol=1e-9)
+
+
+# --- events ------------------------------------------------------------------------------
+
+
+def test_crossing_finds_the_passages_and_turning_points_of_a_small_swing():
+    # A swing of 1e-3 rad from rest is harmonic to 1e-7: it passes zero at T0/4, 3 T0/4, ...
+    # and turns (phi_dot from + to -) at T0, 2 T0, with T0 = 2 pi sqrt(l/g).
+    from lagrange_lib.numerics import crossing
+
+    pendulum = cat.simple_pendulum()
+    T0 = 2 * np.pi * np.sqrt(1.0 / 9.81)
+    events = [crossing(0), crossing(1, direction=-1), crossing(0, level=5e-4, direction=1)]
+    run = pendulum.simulate(PENDULUM, [1e-3, 0.0], (0, 2.1 * T0), events=events)
+    through_zero, widest, upwards = run.solution.t_events
+    assert np.allclose(through_zero, [T0 / 4, 3 * T0 / 4, 5 * T0 / 4, 7 * T0 / 4], rtol=1e-6)
+    # A start exactly on the level (at rest, phi_dot = 0) counts as the first crossing.
+    assert widest[0] == 0.0
+    assert np.allclose(widest[1:], [T0, 2 * T0], rtol=1e-6)
+    # phi = 5e-4 cos(...) on the way up: cos(w t) = 1/2 at w t = 5 pi / 3.
+    assert np.allclose(upwards, [5 * T0 / 6, 11 * T0 / 6], rtol=1e-6)
+    assert np.allclose(run.solution.y_events[1][:, 0], 1e-3, rtol=1e-6)  # the turning angle
+    assert "downwards" in repr(events[1])
+
+
+@pytest.mark.parametrize(
+    ("args", "error"),
+    [
+        (("0",), "LagrangeTypeError"),
+        ((1.5,), "LagrangeTypeError"),
+        ((True,), "LagrangeTypeError"),
+        ((-1,), "StateError"),
+        ((0, "x"), "StateError"),
+        ((0, np.inf), "StateError"),
+        ((0, 0.0, 2), "StateError"),
+    ],
+)
+def test_crossing_refuses_a_bad_index_level_or_direction(args, error):
+    import lagrange_lib.errors as errors
+    from lagrange_lib.numerics import crossing
+
+    with pytest.raises(getattr(errors, error), match="crossing"):
+        crossing(*args)
