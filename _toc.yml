@@ -35,6 +35,7 @@ parts:
           - file: book/applications/exercises_cone
           - file: book/applications/exercises_nonholonomic
           - file: book/applications/exercises_constraint_forces
+          - file: book/applications/exercises_set_up
   - caption: Interactive notebooks
     chapters:
       - file: book/interactive/index
