@@ -233,6 +233,8 @@ def total_time_derivative(expr, q, qdot, qddot):
     lagrange_lib.errors.LagrangeTypeError
         If one of them is not a sequence.
 
+    Examples
+    --------
     >>> import sympy as sp
     >>> q, v, a = sp.symbols("q v a")
     >>> total_time_derivative(v**2 / 2 + t * q, [q], [v], [a])
@@ -272,6 +274,8 @@ def cross_z(a, b):
     lagrange_lib.errors.PositionError
         If a vector does not have two components.
 
+    Examples
+    --------
     >>> import sympy as sp
     >>> x, y, Fx, Fy = sp.symbols("x y F_x F_y")
     >>> cross_z([x, y], [Fx, Fy])

@@ -823,6 +823,8 @@ def crossing(index: int, level: float = 0.0, direction: int = 0) -> _Crossing:
     A start exactly on the level (a release at rest, watched on its velocity) is reported as
     a crossing at the first time, as ``solve_ivp`` does for any event.
 
+    Examples
+    --------
     >>> from lagrange_lib.catalogue import simple_pendulum
     >>> p = simple_pendulum()
     >>> run = p.simulate({"m": 1, "l": 1, "g": 9.81}, [0.1, 0.0], (0, 3), events=crossing(0))
