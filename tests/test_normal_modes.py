@@ -361,3 +361,70 @@ def test_a_pendulum_in_a_wind_rests_where_tan_phi_is_the_force_over_the_weight()
             values, guesses=[[0.4 + 2 * np.pi * turns], [-2.5 + 2 * np.pi * turns]]
         )
         assert np.allclose(again.ravel(), [0.5 - np.pi, 0.5], atol=1e-9), turns
+
+
+def test_normal_modes_take_the_equilibrium_keyed_by_coordinate_or_by_name():
+    values = {"m1": 1, "m2": 1, "l1": 1, "l2": 1, "g": 9.81}
+    phi1, phi2 = _double.coordinates
+    listed = _double.normal_modes(values, [0.0, 0.0])
+    assert listed.coordinates == ("phi1", "phi2")
+    assert np.array_equal(listed.equilibrium, [0.0, 0.0])
+    for keyed in ({phi1: 0.0, phi2: 0.0}, {"phi1": 0.0, "phi2": 0.0}, {phi1: 0.0, "phi2": 0.0}):
+        modes = _double.normal_modes(values, keyed)
+        assert np.allclose(modes.squared_frequencies, listed.squared_frequencies, rtol=1e-12)
+    top = _double.normal_modes(values, {"phi1": np.pi, phi2: np.pi})
+    assert np.array_equal(top.equilibrium, [np.pi, np.pi])
+    with pytest.raises(StateError, match=r"no equilibrium value for phi2\(t\)"):
+        _double.normal_modes(values, {phi1: 0.0})
+
+
+def test_normal_modes_name_what_is_wrong_with_the_configuration():
+    values = {"m1": 1, "m2": 1, "l1": 1, "l2": 1, "g": 9.81}
+    with pytest.raises(StateError, match=r"one configuration of 2 number\(s\)"):
+        _double.normal_modes(values, [[0.0, 0.0], [0.0, 0.0]])
+    # Off rest in φ₂ alone: the force at rest is on φ₂, −m₂ g l₂ sin 0.5 = −4.70.
+    with pytest.raises(StateError, match=r"on phi2\(t\) is -4\.7, not 0"):
+        _double.normal_modes(values, [0.0, 0.5])
+
+
+def test_rest_is_judged_within_1e_8_of_the_stiffness_times_the_configuration():
+    # A spring k (x − 4)²/2: K = k, the rest at x = 4, and the force at rest k (4 − x). The
+    # tolerance is 1e-8 · max(1, |K|·max(1, |q|)): here 4e-8 about x = 4, so a configuration
+    # 2e-8 off rest is accepted and one 6e-8 off is refused; about x = 0 (a spring resting
+    # at 0) the tolerance is 1e-8, and 1.5e-8 is refused.
+    (x,) = coordinates("x")
+    k, x0 = sp.symbols("k x0", real=True)
+    spring = System([Particle(1, sp.Matrix([x, 0]))], (x,), k / 2 * (x - x0) ** 2)
+    far = {"k": 1.0, "x0": 4.0}
+    assert np.allclose(spring.normal_modes(far, [4.0 + 2e-8]).squared_frequencies, [1.0])
+    with pytest.raises(StateError, match="is not an equilibrium"):
+        spring.normal_modes(far, [4.0 + 6e-8])
+    near = {"k": 1.0, "x0": 0.0}
+    assert np.allclose(spring.normal_modes(near, [0.5e-8]).squared_frequencies, [1.0])
+    with pytest.raises(StateError, match="is not an equilibrium"):
+        spring.normal_modes(near, [1.5e-8])
+
+
+def test_damping_is_refused_from_1e_9_of_the_mass_matrix_scale():
+    # The damped pendulum's linearised equation has C = b l² in δq̇; M₀ = m l².
+    system = damped_pendulum()
+    light = {"m": 1.0, "l": 1.0, "g": 9.81}
+    assert system.normal_modes(light | {"b": 0.5e-9}, [0.0]).stable
+    with pytest.raises(LagrangeError, match="terms in δq̇"):
+        system.normal_modes(light | {"b": 1.5e-9}, [0.0])
+    # Relative to M₀: for m = 10⁴ a drag of 10⁻⁸ is far below 1e-9 · 10⁴.
+    assert system.normal_modes({"m": 1e4, "l": 1.0, "g": 9.81, "b": 1e-8}, [0.0]).stable
+
+
+def test_a_singular_configuration_is_not_an_equilibrium_and_warns_of_nothing():
+    # U = k/r at r = 0: the force there is infinite. Refused with the library's message, not
+    # with numpy's warnings or scipy's error about infinities.
+    import warnings
+
+    (r,) = coordinates("r")
+    k = sp.Symbol("k", positive=True)
+    system = System([Particle(1, sp.Matrix([r, 0]))], (r,), k / r)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(StateError, match="is not an equilibrium"):
+            system.normal_modes({"k": 1.0}, [0.0])
