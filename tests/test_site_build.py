@@ -54,13 +54,15 @@ def exercise_numbers(soup) -> list[tuple[str, str]]:
 def test_exercise_numbers_agree_in_boxes_headings_and_references(built_site):
     """One numbering to assign from, the same in boxes, headings and references.
 
-    c.k on the chapter's numbered pages (c its number), 1, 2, ... on every other page; a heading
-    "Exercise k: ..." names the next box's number, and every reference to an exercise (its
-    solution's title, links from other pages) shows that number.
+    c.k on the chapter's numbered pages (c its chapter's number, k counted on through the pages
+    nested under that chapter, in the order of the table of contents), 1, 2, ... on every other
+    page; a heading "Exercise k: ..." names the next box's number, and every reference to an
+    exercise (its solution's title, links from other pages) shows that number.
     """
     from bs4 import BeautifulSoup
 
     numbers, pages, headings = {}, {}, 0
+    counted: dict[str, int] = {}  # exercises numbered so far in each numbered chapter
     for entry in toc_files():
         soup = BeautifulSoup((built_site / f"{entry}.html").read_text(), "html.parser")
         boxes = exercise_numbers(soup)
@@ -70,11 +72,15 @@ def test_exercise_numbers_agree_in_boxes_headings_and_references(built_site):
         prefixes = {number.rpartition(".")[0] for _, number in boxes}
         assert len(prefixes) == 1, f"{entry}: exercises of several chapters: {boxes}"
         (prefix,) = prefixes
-        expected = [f"{prefix}.{k}" if prefix else str(k) for k in range(1, len(boxes) + 1)]
+        start = counted.get(prefix, 0) if prefix else 0
+        expected = [
+            f"{prefix}.{k}" if prefix else str(k) for k in range(start + 1, start + len(boxes) + 1)
+        ]
         assert [n for _, n in boxes] == expected, f"{entry}: exercises numbered {boxes}"
         if prefix:
+            counted[prefix] = start + len(boxes)
             number = soup.select_one("h1 .section-number")
-            assert number is not None and number.get_text().strip() == f"{prefix}.", (
+            assert number is not None and number.get_text().strip().startswith(f"{prefix}."), (
                 f"{entry}: exercises {prefix}.k on a page numbered {number}"
             )
         numbers.update(dict(boxes))
