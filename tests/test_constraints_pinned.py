@@ -273,6 +273,32 @@ def test_the_count_does_not_depend_on_the_units_of_the_constraints():
     assert K([sp.Float("1.5e-7") * x], [x, y]) == 1
 
 
+def test_constraints_that_vanish_only_at_infinity_are_inconsistent():
+    # 1/x and e^(−x) get as small as one likes as x grows, but no real x makes them zero: the
+    # search must not take a far-out point where the residual is tiny for a solution.
+    for c in (1 / x, sp.exp(-x)):
+        with pytest.raises(ConstraintError, match="no configuration satisfies all the constraints"):
+            K([c], [x])
+
+
+@pytest.mark.filterwarnings("ignore:invalid value encountered in log:RuntimeWarning")
+@pytest.mark.filterwarnings("ignore:divide by zero encountered in log:RuntimeWarning")
+def test_a_root_at_the_edge_of_the_domain_of_the_constraint_is_found():
+    # log x + 30 = 0 at x = e^(−30) ≈ 9e-14, next to the edge x = 0 of the logarithm's domain,
+    # where the slope 1/x = e^30 is not zero: one independent constraint, no freedom left.
+    assert K([sp.log(x) + 30], [x]) == 1
+    assert degrees_of_freedom([sp.log(x) + 30], [x]) == 0
+
+
+def test_the_count_is_the_rank_on_the_generic_part_of_the_constraint_set():
+    # On the cylinder x² + z² = 1, y (x − 1) = 0 holds on the circle y = 0 and on the line
+    # x = 1, z = 0: two curves, one degree of freedom. On the circle the gradients (2x, 0, 2z)
+    # and (0, x − 1, 0) are independent (K = 2); on the line they are parallel, (2, 0, 0) and
+    # (y, 0, 0), so a count read at a single point of the line would say K = 1.
+    assert degrees_of_freedom([x**2 + z**2 - 1, y * (x - 1)], [x, y, z]) == 1
+    assert K([x**2 + z**2 - 1, y * (x - 1)], [x, y, z]) == 2
+
+
 _COUNTS = textwrap.dedent(
     """
     import json, warnings

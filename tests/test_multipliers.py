@@ -8,6 +8,9 @@ Atwood machine's six equations), sympy.physics.mechanics' ``LagrangesMethod`` wi
 
 from __future__ import annotations
 
+import re
+import warnings
+
 import numpy as np
 import pytest
 import sympy as sp
@@ -350,6 +353,153 @@ def test_a_start_off_the_constraint_is_refused():
         skate.simulate({"m": 1, "a": 0.1}, [0, 0, 0, 0, 1, 0], (0, 1))
     with pytest.raises(StateError, match="stabilisation"):
         system.simulate(values, [1.0, 0.5, 0, 0], (0, 1), stabilisation=-1)
+
+
+# --- what the checks of constraints and starts say ------------------------------------------------
+
+
+def bead_in_space(constraints):
+    x, y, z = coordinates("x y z")
+    return System(Particle(m, sp.Matrix([x, y, z])), (x, y, z), constraints=constraints(x, y, z))
+
+
+def test_a_redundant_constraint_is_named_with_its_row_and_the_ones_before_it():
+    # Rows by hand: x − l gives (1, 0, 0), 2(x − l) gives (2, 0, 0), twice the first; z gives
+    # (0, 0, 1). The second constraint is the one that adds nothing, whatever follows it.
+    sets = [lambda x, y, z: [x - l, 2 * (x - l)], lambda x, y, z: [x - l, 2 * (x - l), z]]
+    for constraints in sets:
+        with pytest.raises(ConstraintError) as refused:
+            bead_in_space(constraints)
+        message = str(refused.value)
+        assert message.startswith("constraint 1, -2*l + 2*x(t) = 0, is not independent of the ")
+        assert "of the ones before it: its row a = [2, 0, 0] is a combination" in message
+
+
+def test_a_constraint_that_holds_everywhere_is_named_as_adding_nothing_to_the_coordinates():
+    # sin²x + cos²x − 1 is zero for every x: its row a = ∂f/∂(x, y, z) is (0, 0, 0), so it
+    # restricts no coordinate, and it is the first constraint, before z = 0.
+    with pytest.raises(ConstraintError) as refused:
+        bead_in_space(lambda x, y, z: [sp.sin(x) ** 2 + sp.cos(x) ** 2 - 1, z])
+    message = str(refused.value)
+    assert message.startswith("constraint 0, sin(x(t))**2 + cos(x(t))**2 - 1 = 0, is not ")
+    assert "independent of the coordinates: its row a = [0, 0, 0] is a combination" in message
+
+
+def test_the_cartesian_double_pendulum_keeps_its_two_rods_by_multipliers():
+    # Rows by hand: ∂/∂(x1, y1, x2, y2) of x1² + y1² − l1² and (x2 − x1)² + (y2 − y1)² − l2².
+    # The second has (x2 − x1, y2 − y1) where the first has zeros: they are dependent only
+    # where the second bob sits on the first, which its rod forbids. The set is accepted.
+    l1, l2 = sp.symbols("l1 l2", positive=True)
+    x1, y1, x2, y2 = coordinates("x1 y1 x2 y2")
+    rods = [x1**2 + y1**2 - l1**2, (x2 - x1) ** 2 + (y2 - y1) ** 2 - l2**2]
+    bobs = [Particle(m, sp.Matrix([x1, y1])), Particle(m, sp.Matrix([x2, y2]))]
+    system = System(bobs, (x1, y1, x2, y2), m * g * (y1 + y2), constraints=rods)
+    a, a_t = system.constraint_matrix
+    dx, dy = x2 - x1, y2 - y1
+    assert a == sp.Matrix([[2 * x1, 2 * y1, 0, 0], [-2 * dx, -2 * dy, 2 * dx, 2 * dy]])
+    assert a_t == sp.zeros(2, 1) and len(system.multipliers) == 2
+
+
+def test_the_rank_check_does_not_depend_on_the_units_of_the_constraints():
+    # A circle and a plane, or two planes, independent, written with a factor 10⁻¹² or 10²⁰
+    # (an integer beyond the machine's 64 bits); and a plane repeated with it, redundant.
+    for scale in (sp.Float("1e-12"), sp.Integer(10) ** 20):
+        bead_in_space(lambda x, y, z, s=scale: [s * (x**2 + y**2 - l**2), s * z])
+        bead_in_space(lambda x, y, z, s=scale: [s * (x - l), s * y])
+        with pytest.raises(ConstraintError, match=r"constraint 1, .* not independent of the ones"):
+            bead_in_space(lambda x, y, z, s=scale: [s * (x - l), 2 * s * (x - l)])
+
+
+def test_constraints_whose_rows_are_not_real_everywhere_are_accepted_on_every_build():
+    # A bead on the upper half of the unit circle, y = √(1 − x²), in the plane z = 0; and one on
+    # a hemisphere of radius l, z = √(l² − x² − y²), in the plane x = 0. Their rows a hold
+    # x/√(1 − x²) or x/√(l² − x² − y²), not real beyond the rim, but wherever they are real
+    # the second row (0, 0, 1) or (1, 0, 0) is independent of the first, which has a 1 in
+    # another place. Each set is accepted, every time it is built, and without a warning.
+    sets = [
+        lambda x, y, z: [y - sp.sqrt(1 - x**2), z],
+        lambda x, y, z: [z - sp.sqrt(l**2 - x**2 - y**2), x],
+    ]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        for constraints in sets:
+            for _ in range(20):
+                assert len(bead_in_space(constraints).multipliers) == 2
+
+
+def test_a_stabilisation_that_is_not_a_number_is_refused_showing_it():
+    system, _, _ = rod_pendulum()
+    with pytest.raises(StateError, match=r"stabilisation must be a rate in 1/s, got 'fast'\."):
+        system.simulate({"m": 1, "g": 9.81, "l": 1}, [1.0, 0.5, 0, 0], (0, 1), stabilisation="fast")
+
+
+def test_the_refusal_of_a_start_says_whether_the_position_or_the_velocity_is_off():
+    system, _, _ = rod_pendulum()
+    values = {"m": 1, "g": 9.81, "l": 1}
+    residual = (
+        r"off constraint 0 \(-l \+ r\(t\) = 0\): its residual is 0\.2 at t = 0\.0; start on the "
+        r"constraint \(for a holonomic one, with velocities along it\)\.$"
+    )
+    with pytest.raises(StateError, match=residual):
+        system.simulate(values, [1.2, 0.5, 0, 0], (0, 1))
+    rate = (
+        r"off constraint 0 \(-l \+ r\(t\) = 0\): its rate a q̇ \+ a_t is 0\.3 at t = 0\.0; "
+        r"give velocities along the constraint\.$"
+    )
+    with pytest.raises(StateError, match=rate):
+        system.simulate(values, [1.0, 0.5, 0.3, 0], (0, 1))
+
+
+def bead_on_a_wire():
+    """A bead on the horizontal wire y = 0 of the plane: the residual is y, its rate ẏ."""
+    x, y = coordinates("x y")
+    return System(Particle(m, sp.Matrix([x, y])), (x, y), m * g * y, constraints=[y])
+
+
+def test_a_start_is_allowed_rounding_errors_in_proportion_to_its_size():
+    # Off by at most 1e-8 times the largest component of the state (or 1e-8, for a state
+    # smaller than 1) counts as rounding and is accepted; more is refused.
+    wire = bead_on_a_wire()
+    values = {"m": 1.0, "g": 9.81}
+    for x0, off in ((0.5, 1e-8), (100.0, 1e-7), (100.0, 1e-6)):
+        for start in ([x0, off, 0.0, 0.0], [x0, 0.0, 0.0, off]):
+            run = wire.simulate(values, start, (0, 0.1), stabilisation=0)
+            assert np.isclose(run.q[1, -1], start[1] + start[3] * 0.1, rtol=0, atol=1e-12)
+    for x0, off in ((0.5, 1.5e-8), (0.0, 1.5e-8), (100.0, 1.5e-6)):
+        with pytest.raises(StateError, match=rf"its residual is {off:.3g} at t = 0\.0"):
+            wire.simulate(values, [x0, off, 0.0, 0.0], (0, 0.1))
+        with pytest.raises(StateError, match=rf"its rate a q̇ \+ a_t is {off:.3g} at t = 0\.0"):
+            wire.simulate(values, [x0, 0.0, 0.0, off], (0, 0.1))
+
+
+def test_a_start_on_a_turning_rod_is_checked_at_the_starting_time():
+    # A bead on a rod turning at ω about the origin, x sin ωt − y cos ωt = 0, without gravity.
+    # Along the rod ρ̈ = ω² ρ, so ρ(t) = ρ₀ cosh ω(t − t₀) + (ρ̇₀/ω) sinh ω(t − t₀).
+    x, y = coordinates("x y")
+    rod = x * sp.sin(omega * t) - y * sp.cos(omega * t)
+    system = System(Particle(m, sp.Matrix([x, y])), (x, y), constraints=[rod])
+    w, t0, rho0, rho_dot0 = 2.0, 0.5, 0.8, 0.3
+    c, s = np.cos(w * t0), np.sin(w * t0)
+    start = [rho0 * c, rho0 * s, rho_dot0 * c - rho0 * w * s, rho_dot0 * s + rho0 * w * c]
+    times = np.linspace(t0, t0 + 1, 11)
+    run = system.simulate({"m": 1.0, "omega": w}, start, (t0, t0 + 1), t_eval=times)
+    rho = rho0 * np.cosh(w * (times - t0)) + rho_dot0 / w * np.sinh(w * (times - t0))
+    assert np.allclose(np.hypot(run.q[0], run.q[1]), rho, rtol=1e-8)
+    # The same position is off the rod at t = 0, when the rod lies along x: the residual is −y.
+    off = re.escape(f"its residual is {-start[1]:.3g} at t = 0.0;")
+    with pytest.raises(StateError, match=rf"off constraint 0 .*{off}"):
+        system.simulate({"m": 1.0, "omega": w}, start, (0.0, 1.0))
+
+
+def test_a_start_where_the_constraints_have_no_value_is_refused_showing_it():
+    # y = √(1 − x²), the upper half of the unit circle, has no value at x = 1.5.
+    x, y = coordinates("x y")
+    system = System(Particle(m, sp.Matrix([x, y])), (x, y), constraints=[y - sp.sqrt(1 - x**2)])
+    where = re.escape(
+        "the constraints cannot be evaluated at the initial state [1.5, 0.0, 0.0, 0.0]."
+    )
+    with pytest.raises(StateError, match=where):
+        system.simulate({"m": 1.0}, [1.5, 0.0, 0.0, 0.0], (0, 1))
 
 
 def test_a_constrained_motion_is_drawn_and_animated_with_the_systems_parameters():

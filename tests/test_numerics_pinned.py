@@ -237,6 +237,19 @@ def test_a_state_where_the_equations_are_not_real_is_refused_naming_the_state():
         model.rhs(0.0, [-0.5, 0.1])
 
 
+def test_a_state_where_the_equations_are_not_real_is_refused_naming_the_time():
+    # The same two potentials, asked at t = 0.7: the message gives the time as well as the state,
+    # whether the equations turn complex (k x^(5/2)) or math refuses a root (k cos √x).
+    (x,) = coordinates("x")
+    k = sp.Symbol("k", positive=True)
+    for potential in (k * x ** sp.Rational(5, 2), k * sp.cos(sp.sqrt(x))):
+        model = System([Particle(1, sp.Matrix([x, 0]))], [x], potential=potential).compile(
+            {"k": 2.0}
+        )
+        with pytest.raises(StateError, match=r"not real at the state \[-0\.5, 0\.3\] \(t = 0\.7\)"):
+            model.rhs(0.7, [-0.5, 0.3])
+
+
 def polar_oscillators(count: int) -> System:
     """count particles in the plane on springs to the origin, each in polar coordinates."""
     names = " ".join(f"r{i} phi{i}" for i in range(1, count + 1))
