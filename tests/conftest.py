@@ -7,15 +7,45 @@ import fcntl
 import os
 import subprocess
 import sys
+import tempfile
 from pathlib import Path
 
+import nbval.kernel
 import pytest
+from jupyter_client.manager import KernelManager
+from traitlets import default
 
 ROOT = Path(__file__).resolve().parents[1]
 BIN = Path(sys.executable).parent
 BOOK = ROOT / "book"
 # The strict flags of `make book`: warnings are errors, nitpicky references, every page re-read.
 STRICT = ["--builder", "html", "--all", "-W", "-n", "--keep-going"]
+
+
+#: The folder of the notebook kernels' sockets, removed when the test process ends.
+_SOCKETS = tempfile.TemporaryDirectory(prefix="kernels-")
+
+
+class _SocketKernelManager(KernelManager):
+    """A kernel manager whose kernel talks over Unix sockets in a fresh folder, not over TCP.
+
+    Over TCP, a test process picks free ports for its notebook's kernel and the kernel binds
+    them a moment later; a kernel started at the same moment by the other test process can
+    take one in between, and the first then dies at start-up. Socket files in a folder of
+    their own cannot be taken. The path is absolute: the kernel runs in the notebook's folder.
+    """
+
+    @default("transport")
+    def _default_transport(self) -> str:
+        return "ipc"
+
+    @default("ip")
+    def _default_ip(self) -> str:
+        return str(Path(tempfile.mkdtemp(dir=_SOCKETS.name)) / "ipc")
+
+
+# nbval starts each notebook's kernel through the KernelManager of its kernel module.
+nbval.kernel.KernelManager = _SocketKernelManager
 
 
 def jupyter_book(project: Path, *extra: str, timeout: float = 1500) -> subprocess.CompletedProcess:

@@ -28,6 +28,7 @@ import argparse
 import hashlib
 import os
 import sys
+import tempfile
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
@@ -93,13 +94,29 @@ def source_hash(flags: str = "") -> str:
 
 
 def _execute(path: str, timeout: int) -> tuple[str, dict | None, str | None, float]:
-    """Run one notebook in its own folder (a worker process): (path, notebook, error, seconds)."""
+    """Run one notebook in its own folder (a worker process): (path, notebook, error, seconds).
+
+    The kernel talks over Unix sockets (``ipc``) in a folder of its own, not over TCP. Over
+    TCP each worker picks free ports for its kernel and the kernel binds them a moment later;
+    a kernel started at the same moment by another worker can take one of them in between,
+    and then dies at start-up ("Kernel died before replying to kernel_info"). No other kernel
+    can take a socket file in a fresh folder. The path is absolute because the kernel runs in
+    the notebook's folder and this process does not.
+    """
     from jupyter_cache.executors.utils import single_nb_execution
+    from traitlets.config import Config
 
     nb = nbformat.read(path, as_version=4)
-    result = single_nb_execution(
-        nb, cwd=str(Path(path).parent), allow_errors=False, timeout=timeout, meta_override=True
-    )
+    with tempfile.TemporaryDirectory(prefix="kernel-") as sockets:
+        sockets_config = {"transport": "ipc", "ip": str(Path(sockets) / "ipc")}
+        result = single_nb_execution(
+            nb,
+            cwd=str(Path(path).parent),
+            allow_errors=False,
+            timeout=timeout,
+            meta_override=True,
+            config=Config({"KernelManager": sockets_config}),
+        )
     if result.err is not None:
         return path, None, result.exc_string or repr(result.err), result.time
     return path, nb, None, result.time
