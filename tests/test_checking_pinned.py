@@ -237,6 +237,21 @@ def test_answers_that_only_a_numeric_zero_test_recognizes_are_accepted():
     assert lag.status == "right"
 
 
+@pytest.mark.parametrize("order", [2, 3, 4])
+def test_the_numeric_zero_test_gives_every_derivative_a_number_of_its_own(order):
+    """A zero that only the numbers see, multiplied by φ̈, φ⃛ or φ⁗, is still zero.
+
+    Each derivative in the answer needs its own number; one left as a symbol (or turned into
+    the derivative of a number) cannot be evaluated, and the right answer would be refused.
+    """
+    hidden_zero = SIN_BY_HALF_ANGLE - sp.sin(PHI)
+    answer = EQ_HAND + PHI.diff(t, order) * hidden_zero
+    assert check_equation(answer, S, PHI).status == "right"
+    # Two higher derivatives at once: they are numbered in a fixed order.
+    both = EQ_HAND + (PHI.diff(t, 3) + PHI.diff(t, 4) * V) * hidden_zero
+    assert check_equation(both, S, PHI).status == "right"
+
+
 # --- refused answers name the argument and the culprit ---------------------------------------
 
 
