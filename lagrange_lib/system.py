@@ -455,7 +455,7 @@ class System:
         """Refuse a constraint whose row a is a combination of the rows before it."""
         a = self._constraint_rows[0]
         symbols = sorted(a.free_symbols, key=str)
-        rows = sp.lambdify(symbols, a, "numpy")
+        rows = sp.lambdify(symbols, a, ["scipy", "numpy"])  # scipy: besselj, gamma, …
         rng = np.random.default_rng(7)
         best = [0] * a.shape[0]
         for _ in range(3):

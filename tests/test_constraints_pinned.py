@@ -342,3 +342,33 @@ def test_the_count_with_given_functions_of_time_is_the_same_on_every_run():
     out, _ = run.communicate(timeout=120)
     assert run.returncode == 0
     assert here[0] == here[1] == here[2] == json.loads(out)
+
+
+def test_constraints_written_with_special_functions_are_counted_and_accepted():
+    """Bessel functions, Γ and erf are numbers through scipy, as they are in sympy's lambdify.
+
+    A bead on the wire y = J₀(x): one constraint in the plane, one degree of freedom; Γ of a
+    coordinate repeated in two constraints that still fix both x and z; and a System of a
+    bead on the space curve y = J₀(x), z = Γ(x + 3), whose two constraints the rank check
+    evaluates, is built and solved: its constraint force has no part along the curve.
+    """
+    wire = y - sp.besselj(0, x)
+    assert K([wire], [x, y]) == 1
+    assert degrees_of_freedom([wire], [x, y]) == 1
+    assert K([x - sp.gamma(y + 3), z - sp.gamma(y + 3)], [x, y, z]) == 2
+    assert K([sp.erf(x) - y / 2], [x, y]) == 1
+
+    from lagrange_lib import Particle, System, coordinates
+
+    X, Y, Z = coordinates("X Y Z")
+    m, g = sp.symbols("m g", positive=True)
+    curve = [sp.besselj(0, X), sp.gamma(X + 3)]
+    bead = System(
+        Particle(m, sp.Matrix([X, Y, Z])),
+        (X, Y, Z),
+        m * g * Y,
+        constraints=[Y - curve[0], Z - curve[1]],
+    )
+    tangent = [1, sp.diff(curve[0], X), sp.diff(curve[1], X)]
+    along = sum(f * d for f, d in zip(bead.constraint_forces, tangent, strict=True))
+    assert sp.simplify(along) == 0
