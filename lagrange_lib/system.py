@@ -452,16 +452,27 @@ class System:
         return tuple(self._plain.plain(c) for c in self.constraints)
 
     def _check_constraint_rank(self) -> None:
-        """Refuse a constraint whose row a is a combination of the rows before it."""
+        """Refuse a constraint whose row a is a combination of the rows before it.
+
+        The rows are evaluated at three generic configurations where they are finite. The
+        coordinates are drawn from (0.3, 1.3), and from boxes halved towards 0 when the rows
+        are not finite there (a bead on z = √(1 − x² − y²) has rows only where x² + y² < 1);
+        the parameters and the time keep draws from (0.3, 1.3). Rows finite nowhere in 30
+        draws are not judged here.
+        """
         a = self._constraint_rows[0]
         symbols = sorted(a.free_symbols, key=str)
+        coordinate = np.array([s in self._plain.q for s in symbols], dtype=bool)
         rows = sp.lambdify(symbols, a, ["scipy", "numpy"])  # scipy: besselj, gamma, …
         rng = np.random.default_rng(7)
         best = [0] * a.shape[0]
-        for _ in range(3):
+        samples = 0
+        for draw in range(30):
+            values = rng.uniform(0.3, 1.3, len(symbols))
+            values[coordinate] *= 0.5 ** (draw // 3)
             with np.errstate(all="ignore"):
                 try:
-                    A = np.array(rows(*rng.uniform(0.3, 1.3, len(symbols))), dtype=float)
+                    A = np.array(rows(*values), dtype=float)
                 except (TypeError, ValueError, ZeroDivisionError):
                     continue
             if not np.all(np.isfinite(A)):
@@ -469,6 +480,11 @@ class System:
             for k in range(1, A.shape[0] + 1):
                 sv = np.linalg.svd(A[:k], compute_uv=False)
                 best[k - 1] = max(best[k - 1], int(np.sum(sv > 1e-10 * max(sv[0], 1e-300))))
+            samples += 1
+            if samples == 3:
+                break
+        if samples == 0:
+            return
         for k, rank in enumerate(best):
             if rank < k + 1:
                 earlier = "the ones before it" if k else "the coordinates"
