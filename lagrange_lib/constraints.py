@@ -86,7 +86,8 @@ def _check_holonomic(exprs, variables) -> None:
 
 def _numeric_constraints(exprs, variables, rng):
     """(residual, jacobian, number of variables) with parameters at fixed generic values."""
-    plain = [sp.Dummy(f"x{j}") for j in range(len(variables))]
+    # Real, as the coordinates are: |x| then differentiates to sign(x).
+    plain = [sp.Dummy(f"x{j}", real=True) for j in range(len(variables))]
     exprs = [c.subs(dict(zip(variables, plain, strict=True))) for c in exprs]
     # Given functions of time (a length l(t) pulled in) are parameters like any other.
     given = set().union(*(c.atoms(sp.core.function.AppliedUndef) for c in exprs))
@@ -120,8 +121,13 @@ def _ranks_on_the_constraint_set(residual, jacobian, size, rng, wanted=5, tries=
             continue
         if not np.all(np.isfinite(sol.x)) or np.max(np.abs(sol.fun)) > 1e-9:
             continue
-        s = np.linalg.svd(jacobian(sol.x), compute_uv=False)
-        ranks.append(int(np.sum(s > 1e-7 * max(1.0, s[0]))))
+        # Each row scaled to unit length first: a constraint times a factor is the same
+        # constraint, so 10⁹ x = 0 and y = 0 are two, whatever the units of each.
+        J = jacobian(sol.x)
+        norms = np.linalg.norm(J, axis=1, keepdims=True)
+        J = np.divide(J, norms, out=np.zeros_like(J), where=norms > 0)
+        s = np.linalg.svd(J, compute_uv=False)
+        ranks.append(int(np.sum(s > 1e-7)))
         if len(ranks) == wanted:
             break
     return ranks
@@ -134,7 +140,10 @@ def independent_constraints(constraints, cartesian) -> int:
     satisfy every constraint, so a constraint implied by the others does not count.
     Parameters (lengths, masses) and the time take fixed generic values; points on
     the constraint set are found by least squares from seeded random starts, and
-    the rank is read from the singular values of J there.
+    the rank is read from the singular values of J there, each row scaled to unit length
+    first, so that the count does not depend on the units of each constraint. (A
+    constraint whose gradient vanishes on its own set, such as x² = 0, is degenerate: its
+    row is read where least squares stops, near the set, and counts as one.)
     """
     exprs = _as_expressions(constraints)
     variables = _as_variables(cartesian)

@@ -372,3 +372,20 @@ def test_constraints_written_with_special_functions_are_counted_and_accepted():
     tangent = [1, sp.diff(curve[0], X), sp.diff(curve[1], X)]
     along = sum(f * d for f, d in zip(bead.constraint_forces, tangent, strict=True))
     assert sp.simplify(along) == 0
+
+
+@pytest.mark.filterwarnings("ignore:invalid value encountered in log:RuntimeWarning")
+@pytest.mark.filterwarnings("ignore:divide by zero encountered in log:RuntimeWarning")
+def test_constraints_of_very_different_scales_are_each_counted():
+    # 10⁹ x = 0 and y = 0 fix two coordinates, whatever the units; on log x + 30 = 0 the
+    # gradient is e³⁰ ≈ 10¹³ in x, beside the 1 of z = 0. Read against the largest singular
+    # value, the smaller row looked like rounding and one constraint went uncounted.
+    assert K([sp.Float("1e9") * x, y], [x, y]) == 2
+    assert K([sp.log(x) + 30, z], [x, z]) == 2
+    assert degrees_of_freedom([sp.Float("1e9") * x, y], [x, y, z]) == 1
+
+
+def test_a_constraint_with_an_absolute_value_is_counted():
+    # |x| = 1 holds on the lines x = ±1, where the gradient is (sign x, 0): one constraint.
+    assert K([sp.Abs(x) - 1], [x, y]) == 1
+    assert degrees_of_freedom([sp.Abs(x) - 1, z], [x, y, z]) == 1
