@@ -6,19 +6,25 @@ polar coordinates, the pendulum's M q̈ = F), and each refused input must be nam
 
 from __future__ import annotations
 
+import re
+
 import pytest
 import sympy as sp
 
 from lagrange_lib import (
+    ConstraintError,
     LagrangeError,
     LagrangeTypeError,
     PositionError,
+    SingularMassMatrixError,
     coordinates,
     energy_function,
     generalized_forces,
     linear_in_accelerations,
+    pfaffian_form,
     polar,
     solve_accelerations,
+    solve_with_multipliers,
     t,
     variation,
 )
@@ -153,3 +159,93 @@ def test_the_energy_function_refuses_a_lagrangian_that_is_not_an_expression():
         energy_function("L", [x])
     with pytest.raises(LagrangeTypeError, match=r"^the Lagrangian must be a scalar expression"):
         energy_function([m * x.diff(t) ** 2 / 2], [x])
+
+
+# --- pfaffian_form: an equation is lhs − rhs, and each refusal names the constraint --------
+
+
+def test_a_constraint_given_as_an_equation_is_read_as_its_left_side_minus_its_right():
+    x, y = coordinates("x y")
+    # x = 2y is f = x − 2y = 0: a = (∂f/∂x, ∂f/∂y) = (1, −2), a_t = ∂f/∂t = 0.
+    a, a_t, holonomic = pfaffian_form(sp.Eq(x, 2 * y), [x, y])
+    assert zero(a - sp.Matrix([[1, -2]])) and zero(a_t) and holonomic is True
+    # A driven bead x = l cos ωt is f = x − l cos ωt: a = (1, 0), a_t = l ω sin ωt.
+    w = sp.Symbol("omega", positive=True)
+    a, a_t, holonomic = pfaffian_form(sp.Eq(x, l * sp.cos(w * t)), [x, y])
+    assert zero(a - sp.Matrix([[1, 0]])) and zero(a_t - l * w * sp.sin(w * t))
+    assert holonomic is True
+
+
+def test_a_rolling_condition_is_a_velocity_constraint_and_not_holonomic():
+    x, phi = coordinates("x phi")
+    r = sp.Symbol("r", positive=True)
+    # Rolling without slipping, ẋ = r φ̇: ẋ − r φ̇ = 0, so a = (1, −r) and a_t = 0.
+    a, a_t, holonomic = pfaffian_form(sp.Eq(x.diff(t), r * phi.diff(t)), [x, phi])
+    assert zero(a - sp.Matrix([[1, -r]])) and zero(a_t)
+    assert holonomic is False
+
+
+def test_a_refused_constraint_is_named_as_its_expression_equal_to_zero_or_by_its_label():
+    x, y = coordinates("x y")
+    accelerated = x.diff(t, 2) - y
+    expected = re.escape(f"constraint {accelerated} = 0 contains an acceleration")
+    with pytest.raises(ConstraintError, match=f"^{expected}"):
+        pfaffian_form(accelerated, [x, y])
+    # Given as ẍ = y, it is named by ẍ − y, the same expression.
+    with pytest.raises(ConstraintError, match=f"^{expected}"):
+        pfaffian_form(sp.Eq(x.diff(t, 2), y), [x, y])
+    with pytest.raises(ConstraintError, match=r"^constraint the push contains an acceleration"):
+        pfaffian_form(accelerated, [x, y], label="the push")
+
+
+def test_a_constraint_that_is_not_an_expression_is_refused_as_a_constraint():
+    (x,) = coordinates("x")
+    with pytest.raises(LagrangeTypeError, match=r"^constraint is the string 'x'"):
+        pfaffian_form("x", [x])
+
+
+# --- solve_with_multipliers: M q̈ = F + aᵀ λ with a q̈ = c ---------------------------------
+
+
+def test_multipliers_refuse_a_mass_matrix_with_a_zero_row_naming_its_coordinate():
+    x, y = coordinates("x y")
+    M = sp.diag(m, 0)  # y carries no kinetic energy
+    with pytest.raises(SingularMassMatrixError, match=r"coordinate y\(t\) carries no kinetic"):
+        solve_with_multipliers(M, sp.Matrix([0, 0]), sp.Matrix([[1, 0]]), [0], [x, y], ["x = 0"])
+
+
+def test_three_dependent_constraints_are_refused_naming_them_all():
+    x, y, z = coordinates("x y z")
+    # Rows (1, 0, 0), (0, 1, 0) and their sum: a M⁻¹ aᵀ = aaᵀ/m has rank 2, not 3.
+    a = sp.Matrix([[1, 0, 0], [0, 1, 0], [1, 1, 0]])
+    labels = ["x = 0", "y = 0", "x + y = 0"]
+    with pytest.raises(ConstraintError, match=r"^the constraints x = 0, y = 0, x \+ y = 0 are not"):
+        solve_with_multipliers(m * sp.eye(3), sp.zeros(3, 1), a, sp.zeros(3, 1), [x, y, z], labels)
+
+
+def test_four_constraints_each_holding_one_coordinate_cost_its_whole_force():
+    qs = coordinates("q1 q2 q3 q4 q5")
+    masses = sp.symbols("m1:6", positive=True)
+    forces = sp.Matrix(sp.symbols("f1:6", real=True))
+    # q_1 … q_4 held fixed (q̈_k = 0): m_k q̈_k = f_k + λ_k gives λ_k = −f_k;
+    # q_5 is free, q̈_5 = f_5 / m_5.
+    a = sp.eye(5)[:4, :]
+    qdd, lam = solve_with_multipliers(
+        sp.diag(*masses), forces, a, sp.zeros(4, 1), qs, ["q1", "q2", "q3", "q4"]
+    )
+    assert zero(lam - (-forces[:4, :]))
+    assert zero(qdd - sp.Matrix([0, 0, 0, 0, forces[4] / masses[4]]))
+
+
+def test_four_coupled_constraints_give_a_motion_that_obeys_both_equations():
+    qs = coordinates("q1 q2 q3 q4 q5")
+    M = sp.diag(m, 2 * m, m, m, m)
+    F = sp.Matrix(sp.symbols("f1:6", real=True))
+    # Neighbours move together, q̈_k + q̈_(k+1) = c_k; the answer must satisfy
+    # M q̈ = F + aᵀ λ and a q̈ = c, which the test checks from its own input.
+    a = sp.Matrix([[1, 1, 0, 0, 0], [0, 1, 1, 0, 0], [0, 0, 1, 1, 0], [0, 0, 0, 1, 1]])
+    c = sp.Matrix([g, 0, -g, 2 * g])
+    qdd, lam = solve_with_multipliers(M, F, a, c, qs, ["a", "b", "c", "d"])
+    assert lam.shape == (4, 1) and qdd.shape == (5, 1)
+    assert zero(M * qdd - F - a.T * lam)
+    assert zero(a * qdd - c)
