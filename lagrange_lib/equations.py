@@ -19,6 +19,7 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 
 import sympy as sp
+from sympy.matrices.exceptions import NonInvertibleMatrixError
 
 from ._plain import PlainCoordinates, plain_or_functions
 from ._simplify import collect_parameters, is_zero, tidy
@@ -468,14 +469,18 @@ def solve_with_multipliers(M, F, a, c, coords, labels) -> tuple[sp.Matrix, sp.Ma
     X, y = both[:, :m], both[:, m:]
     S = (a * X).applyfunc(lambda e: sp.factor_terms(tidy(sp.together(e))))
     r = c - a * y
+    dependent = ConstraintError(
+        f"the constraints {', '.join(labels)} are not independent (a M⁻¹ aᵀ is "
+        "singular): one repeats or contradicts the others; drop it."
+    )
     if m <= 3:
         det = sp.factor_terms(tidy(S.det(method="berkowitz")))
         if is_zero(det):
-            raise ConstraintError(
-                f"the constraints {', '.join(labels)} are not independent (a M⁻¹ aᵀ is "
-                "singular): one repeats or contradicts the others; drop it."
-            )
+            raise dependent
         lam = S.adjugate() * r / det
     else:
-        lam = S.LUsolve(r)
+        try:
+            lam = S.LUsolve(r)
+        except NonInvertibleMatrixError:
+            raise dependent from None
     return y + X * lam, lam

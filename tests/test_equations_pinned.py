@@ -223,6 +223,16 @@ def test_three_dependent_constraints_are_refused_naming_them_all():
         solve_with_multipliers(m * sp.eye(3), sp.zeros(3, 1), a, sp.zeros(3, 1), [x, y, z], labels)
 
 
+def test_four_dependent_constraints_are_refused_naming_them_all():
+    # Beyond three constraints λ comes from an LU solve instead of the adjugate; a repeated
+    # row must still be refused by name. Rows e₁, e₂, e₃ and e₁ + e₂: a aᵀ/m has rank 3.
+    qs = coordinates("q1 q2 q3 q4")
+    a = sp.Matrix([[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [1, 1, 0, 0]])
+    labels = ["q1 = 0", "q2 = 0", "q3 = 0", "q1 + q2 = 0"]
+    with pytest.raises(ConstraintError, match=r"^the constraints q1 = 0, q2 = 0, q3 = 0, q1 \+ q2"):
+        solve_with_multipliers(m * sp.eye(4), sp.zeros(4, 1), a, sp.zeros(4, 1), qs, labels)
+
+
 def test_four_constraints_each_holding_one_coordinate_cost_its_whole_force():
     qs = coordinates("q1 q2 q3 q4 q5")
     masses = sp.symbols("m1:6", positive=True)
