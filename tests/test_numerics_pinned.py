@@ -488,3 +488,60 @@ def test_an_ensemble_that_blows_up_reports_the_failed_integration():
     s = System([Particle(1, sp.Matrix([x, 0]))], [x], potential=-(x**4) / 4)
     with pytest.raises(LagrangeError, match=r"the integration failed: \w+"):
         s.simulate_ensemble({}, [[1.0, 1 / np.sqrt(2)]], (0, 3))
+
+
+# --- constraint residuals of a compiled model, and along a trajectory -----------------------
+
+
+def guided_particle() -> System:
+    """A particle in the plane with x driven along a cos ωt by a constraint kept by λ."""
+    x, y = coordinates("x y")
+    m, g, a, omega = sp.symbols("m g a omega", positive=True)
+    particle = Particle(m, sp.Matrix([x, y]))
+    return System(particle, (x, y), m * g * y, constraints=[x - a * sp.cos(omega * t)])
+
+
+GUIDED = {"m": 1.0, "g": 9.81, "a": 0.5, "omega": 2.0}
+
+
+def test_constraint_residuals_are_read_at_the_time_given_and_at_zero_by_default():
+    model = guided_particle().compile(GUIDED)
+    a, omega = GUIDED["a"], GUIDED["omega"]
+    state = np.array([0.3, -0.2, 0.1, 0.4])
+    # f(q, t) = x − a cos ωt, by hand: at t = 0 it is x − a.
+    assert model.constraint_residuals(state) == pytest.approx([0.3 - a], abs=1e-14)
+    assert model.constraint_residuals(state, 0.7)[0] == pytest.approx(0.3 - a * np.cos(omega * 0.7))
+    # Many states at many times: shape (m, N), each residual at its own time.
+    states = np.column_stack([state, [0.1, 0.0, 0.0, 0.0], [0.5, 1.0, 0.0, 0.0]])
+    times = np.array([0.0, 0.4, 1.3])
+    expected = states[0] - a * np.cos(omega * times)
+    found = model.constraint_residuals(states, times)
+    assert found.shape == (1, 3)
+    assert found[0] == pytest.approx(expected, abs=1e-14)
+
+
+def test_a_model_without_constraints_has_no_residual_rows_at_one_or_many_states():
+    model = cat.simple_pendulum().compile(PENDULUM)
+    assert model.constraint_residuals(np.array([0.1, 0.0])).shape == (0,)
+    assert model.constraint_residuals(np.zeros((2, 5)), np.linspace(0, 1, 5)).shape == (0, 5)
+
+
+def test_the_constraint_drift_of_a_trajectory_is_its_largest_residual_at_each_time():
+    system = guided_particle()
+    a, omega = GUIDED["a"], GUIDED["omega"]
+    # Start on the constraint: x = a and ẋ = −a ω sin 0 = 0.
+    run = system.simulate(GUIDED, [a, 0.0, 0.0, 0.0], (0, 3), t_eval=np.linspace(0, 3, 301))
+    by_hand = np.max(np.abs(run.q[0] - a * np.cos(omega * run.t)))
+    assert run.constraint_drift == pytest.approx(by_hand, rel=1e-9, abs=1e-15)
+    assert run.constraint_drift < 1e-6
+    # Read at t = 0 throughout, the guided x would look off by up to 2a.
+    assert np.max(np.abs(run.q[0] - a)) > a
+    # No constraints kept by multipliers: no drift at all.
+    free = cat.simple_pendulum().simulate(PENDULUM, [0.3, 0.0], (0, 1))
+    assert free.constraint_drift == 0.0
+
+
+def test_a_crossing_shows_its_component_level_and_sense():
+    assert repr(numerics.crossing(0, 0.5, 1)) == "crossing(y[0] = 0.5, upwards)"
+    assert repr(numerics.crossing(2, -1.0, -1)) == "crossing(y[2] = -1.0, downwards)"
+    assert repr(numerics.crossing(1)) == "crossing(y[1] = 0.0)"
