@@ -9,6 +9,7 @@ followed through a sweep of ω as branches of equilibria.
 from __future__ import annotations
 
 import contextlib
+import itertools
 
 import numpy as np
 import pytest
@@ -16,6 +17,7 @@ import sympy as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from oracles import mechanics_n_link_method
+from scipy.optimize import brentq
 from systems import double_pendulum, particle_in_turning_plane
 
 from lagrange_lib import Particle, System, coordinates
@@ -428,3 +430,94 @@ def test_a_singular_configuration_is_not_an_equilibrium_and_warns_of_nothing():
         warnings.simplefilter("error")
         with pytest.raises(StateError, match="is not an equilibrium"):
             system.normal_modes({"k": 1.0}, [0.0])
+
+
+def _spring_on_a_line(potential) -> System:
+    """A unit mass on the x axis with the potential ``potential(x)``: M = 1, F = −U′(x)."""
+    (x,) = coordinates("x")
+    return System([Particle(1, sp.Matrix([x, 0]))], (x,), potential(x))
+
+
+def test_a_guess_that_fails_does_not_end_the_search():
+    # U = k/r + s r²/2 rests where k/r² = s r: r³ = k/s = 1/8, r = 1/2. From r = 0 the root
+    # search fails (the force is infinite there); from r = 1e-300 it stops at once (k/r²
+    # overflows to inf), a point that is not a rest. Either way the next guess still counts.
+    k, s = sp.symbols("k s", positive=True)
+    system = _spring_on_a_line(lambda r: k / r + s * r**2 / 2)
+    values = {"k": 1.0, "s": 8.0}
+    for first in (0.0, 1e-300):
+        found = system.equilibria(values, guesses=[[first], [1.0]])
+        assert found.shape == (1, 1) and np.allclose(found, 0.5, rtol=0, atol=1e-9), first
+
+
+def test_two_rests_far_out_are_told_apart_to_1e_7_whatever_their_size():
+    # U′ = (x − a)(x − b): rests at a = 1000 and b = 1000.001, 1e-3 apart: farther than 1e-7,
+    # though within a relative 1e-5 of their size (1e-2), so two equilibria.
+    a, b = 1000.0, 1000.001
+    A, B = sp.symbols("a b", real=True)
+    system = _spring_on_a_line(lambda x: (x - A) ** 2 * (2 * x - 3 * B + A) / 6)
+    x = sp.Symbol("x")
+    assert sp.expand(sp.diff((x - A) ** 2 * (2 * x - 3 * B + A) / 6, x) - (x - A) * (x - B)) == 0
+    found = system.equilibria({"a": a, "b": b}, guesses=[[a - 0.1], [b + 0.1]])
+    assert found.shape == (2, 1) and np.allclose(found, [[a], [b]], rtol=0, atol=1e-7)
+
+
+def test_rests_closer_than_1e_7_are_reported_once():
+    # U′ = x (x − b) with b = 5e-8: the rests 0 and b, 5e-8 apart, are one equilibrium,
+    # reported at either of them.
+    B = sp.Symbol("b", real=True)
+    system = _spring_on_a_line(lambda x: x**3 / 3 - B * x**2 / 2)
+    found = system.equilibria({"b": 5e-8}, guesses=[[-0.1], [0.1]])
+    assert found.shape == (1, 1)
+    assert abs(found[0, 0] - 2.5e-8) <= 2.5e-8 + 1e-9
+
+
+def _lattice(n: int) -> System:
+    """Unit masses at (q₁, q₂), (q₃, q₄ or 0) in U = −Σ cos(3 qᵢ)/3: M = 1, F = −sin 3qᵢ."""
+    q = coordinates(" ".join(f"q{i + 1}" for i in range(n)))
+    padded = [*q, 0] if n % 2 else list(q)
+    particles = [Particle(1, sp.Matrix(padded[i : i + 2])) for i in range(0, n, 2)]
+    return System(particles, q, -sum(sp.cos(3 * c) for c in q) / 3)
+
+
+def test_three_coordinates_are_searched_on_the_grid_of_sevenths_of_two_pi():
+    # The rests are qᵢ = jπ/3, j = −2, …, 3 in (−π, π]: 6³ = 216, and the grid of
+    # starts −π, −2π/3, …, π in each coordinate lands on every one of them.
+    found = _lattice(3).equilibria({})
+    lattice = np.array(list(itertools.product(np.arange(-2, 4) * np.pi / 3, repeat=3)))
+    assert found.shape == (216, 3)
+    assert np.allclose(found, lattice, rtol=0, atol=1e-9)
+
+
+def test_four_coordinates_are_searched_from_the_zero_configuration_and_200_random_starts():
+    # 7⁴ = 2401 grid points would be too many root searches: 201 starts, so of the
+    # 6⁴ = 1296 rests of the lattice at most 201 are found, each a rest and 0 among them.
+    found = _lattice(4).equilibria({})
+    assert 1 < len(found) <= 201
+    assert np.allclose(np.sin(3 * found), 0, atol=1e-7)
+    assert np.all((found > -np.pi) & (found <= np.pi + 1e-12))
+    assert np.any(np.all(np.abs(found) < 1e-12, axis=1))
+
+
+def test_a_coordinate_off_periodic_by_a_millionth_is_not_taken_for_an_angle():
+    # U = −cos x + ε x²/2, ε = 1e-6: F = −sin x − ε x changes by 2π ε = 6.3e-6 under a
+    # 2π shift, so x is not an angle and its rest beyond π, where sin x = −ε x, is kept there
+    # (x = π + δ with δ = επ/(1 − ε)), not wrapped to −π + δ.
+    eps = 1e-6
+    system = _spring_on_a_line(lambda x: -sp.cos(x) + eps * x**2 / 2)
+    beyond = brentq(lambda x: np.sin(x) + eps * x, 3.0, 3.3)
+    assert np.isclose(beyond, np.pi + eps * np.pi / (1 - eps), rtol=0, atol=1e-12)
+    found = system.equilibria({}, guesses=[[3.0]])
+    assert found.shape == (1, 1) and np.allclose(found, beyond, rtol=0, atol=1e-9)
+
+
+def test_a_soft_spring_far_out_is_judged_on_its_stiffness_times_the_configuration():
+    # k = 0.01, rest at x = 100: the tolerance 1e-8 · max(1, |K|·max(1, |q|)) is
+    # 1e-8 · max(1, 0.01 · 100) = 1e-8, so 5e-7 off rest (a force of 5e-9) is accepted and
+    # 1e-5 off (a force of 1e-7) refused: |q| alone (1e-6) would accept both.
+    k, x0 = sp.symbols("k x0", real=True)
+    spring = _spring_on_a_line(lambda x: k / 2 * (x - x0) ** 2)
+    soft = {"k": 0.01, "x0": 100.0}
+    assert np.allclose(spring.normal_modes(soft, [100.0 + 5e-7]).squared_frequencies, [0.01])
+    with pytest.raises(StateError, match="is not an equilibrium"):
+        spring.normal_modes(soft, [100.0 + 1e-5])

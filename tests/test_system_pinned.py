@@ -7,6 +7,7 @@ configurations and initial states, the solver settings that reach scipy, and the
 from __future__ import annotations
 
 import re
+import warnings
 
 import numpy as np
 import pytest
@@ -160,3 +161,45 @@ def test_repr_counts_the_particles_and_lists_the_coordinates():
     r2 = r1 + L * sp.Matrix([sp.sin(phi2), -sp.cos(phi2)])
     s = System([Particle(M, r1), Particle(M, r2)], [phi1, phi2])
     assert repr(s) == "System(2 particle(s), coordinates (phi1(t), phi2(t)))"
+
+
+# --- a constrained start is checked only when its time and state are numbers -----------------
+
+
+def pendulum_on_a_circle() -> System:
+    """A mass in the plane (y up) held on x² + y² = l² by a multiplier."""
+    x, y = coordinates("x y")
+    return System(
+        [Particle(M, sp.Matrix([x, y]))],
+        (x, y),
+        potential=M * G * y,
+        constraints=[x**2 + y**2 - L**2],
+    )
+
+
+CIRCLE = {"m": 1.0, "l": 1.0, "g": 9.81}
+
+
+def test_a_span_that_is_not_two_real_numbers_is_refused_before_the_start_is_checked():
+    # The start (1.2, 0) is off the circle (residual 1.2² − 1 = 0.44), but a span whose start
+    # is complex, or that is not numbers at all, has no start time to check it at: the span's
+    # own refusal comes first, and the complex time is not read as its real part.
+    s = pendulum_on_a_circle()
+    off = [1.2, 0.0, 0.0, 0.0]
+    for span in ((1 + 0j, 2.0), "soon"):
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            with pytest.raises(
+                StateError, match=re.escape(f"t_span must be two numbers (t0, t1), got {span!r}")
+            ):
+                s.simulate(CIRCLE, off, span)
+    # A span of ints starts at 0: the start is checked there.
+    with pytest.raises(StateError, match=r"off constraint 0 .*its residual is 0\.44 at t = 0\.0;"):
+        s.simulate(CIRCLE, off, [0, 2])
+
+
+def test_a_start_that_is_not_finite_is_named_as_such_even_off_the_constraint():
+    # x = 1.2 is off the circle, and ẋ is NaN: the NaN is what is wrong with the state.
+    s = pendulum_on_a_circle()
+    with pytest.raises(StateError, match=re.escape("the initial state is not finite in x_dot")):
+        s.simulate(CIRCLE, [1.2, 0.0, float("nan"), 0.0], (0.0, 1.0))
