@@ -685,7 +685,7 @@ def _trajectory(model: BoundModel, times, y, extra, solution) -> Trajectory:
 def _check_span(t_span, t_eval):
     try:
         t0, t1 = (float(v) for v in t_span)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise StateError(f"t_span must be two numbers (t0, t1), got {t_span!r}.") from None
     if not (np.isfinite(t0) and np.isfinite(t1)) or t1 == t0:
         raise StateError(f"t_span ({t0}, {t1}) must be two different finite times.")

@@ -900,9 +900,9 @@ class System:
         if self.constraints:
             try:
                 t0 = float(np.asarray(t_span, dtype=float).ravel()[0])
-            except (TypeError, ValueError, IndexError):
+            except (TypeError, ValueError, IndexError, OverflowError):
                 t0 = None  # the integrator's own check names a malformed span
-            if t0 is not None and np.all(np.isfinite(y0)):
+            if t0 is not None and np.isfinite(t0) and np.all(np.isfinite(y0)):
                 self._check_start_on_constraints(parameters, y0, t0)
         return _simulate(model, y0, t_span, t_eval, method, rtol, atol, **options)
 

@@ -183,16 +183,19 @@ CIRCLE = {"m": 1.0, "l": 1.0, "g": 9.81}
 def test_a_span_that_is_not_two_real_numbers_is_refused_before_the_start_is_checked():
     # The start (1.2, 0) is off the circle (residual 1.2² − 1 = 0.44), but a span whose start
     # is complex, or that is not numbers at all, has no start time to check it at: the span's
-    # own refusal comes first, and the complex time is not read as its real part.
+    # own refusal comes first, and the complex time is not read as its real part; nor is a
+    # span of None read as a start at t = nan, or one too large for a float let through.
     s = pendulum_on_a_circle()
     off = [1.2, 0.0, 0.0, 0.0]
-    for span in ((1 + 0j, 2.0), "soon"):
+    for span in ((1 + 0j, 2.0), "soon", None, (10**400, 1.0)):
         with warnings.catch_warnings():
             warnings.simplefilter("error")
             with pytest.raises(
                 StateError, match=re.escape(f"t_span must be two numbers (t0, t1), got {span!r}")
             ):
                 s.simulate(CIRCLE, off, span)
+    with pytest.raises(StateError, match=re.escape("t_span (nan, 1.0) must be two different")):
+        s.simulate(CIRCLE, off, (float("nan"), 1.0))
     # A span of ints starts at 0: the start is checked there.
     with pytest.raises(StateError, match=r"off constraint 0 .*its residual is 0\.44 at t = 0\.0;"):
         s.simulate(CIRCLE, off, [0, 2])
