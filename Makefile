@@ -30,7 +30,7 @@ help:
 	@echo "make test     the whole suite: library, nbval over every notebook, the site in a browser"
 	@echo "              (installs Debian's chromium for the browser tests if it is missing)"
 	@echo "make serve    preview _build/html on http://$(HOST):$(PORT)/"
-	@echo "make mutants  the mutation score of the core modules (by hand: an hour or more)"
+	@echo "make mutants  the mutation score of the core modules (by hand: hours; resumes)"
 	@echo "make lint     ruff and mypy over the library, tests, benchmarks, book/_ext and notebooks"
 	@echo "make format   ruff format the Python files"
 	@echo "make lock     re-resolve requirements.lock after editing pyproject.toml"
@@ -146,10 +146,12 @@ test: $(STAMP) browser tex book
 	  --cov=lagrange_lib --cov-report=term:skip-covered --cov-fail-under=90
 
 # The mutation score of the core modules ([tool.mutmut] in pyproject.toml) against the fast
-# library tests. Run by hand, like the benchmarks: it takes an hour or more on two cores. The
-# report (made, killed, survived, equivalent, per module) lands in _build/mutants/report.md.
+# library tests. Run by hand, like the benchmarks: a whole run takes hours on two cores. mutmut
+# keeps its verdicts in mutants/ and runs again only what a change can alter (the mutants of an
+# edited function, the survivors of an edited test file), so an interrupted run resumes where
+# it stopped; `rm -rf mutants` first for a run from scratch. The report (made, killed, survived,
+# equivalent, not run, per module) lands in _build/mutants/report.md.
 mutants: $(STAMP)
-	rm -rf mutants
 	$(BIN)/mutmut run --max-children $(JOBS)
 	$(BIN)/python benchmarks/mutation_score.py
 
