@@ -477,9 +477,13 @@ class System:
                     continue
             if not np.all(np.isfinite(A)):
                 continue
+            # Each row scaled to unit length: a constraint times a factor is the same one, so
+            # 10²⁰ (x − l) = 0 beside y = 0 is not read as y's row being rounding.
+            norms = np.linalg.norm(A, axis=1, keepdims=True)
+            A = np.divide(A, norms, out=np.zeros_like(A), where=norms > 0)
             for k in range(1, A.shape[0] + 1):
                 sv = np.linalg.svd(A[:k], compute_uv=False)
-                best[k - 1] = max(best[k - 1], int(np.sum(sv > 1e-10 * max(sv[0], 1e-300))))
+                best[k - 1] = max(best[k - 1], int(np.sum(sv > 1e-10)))
             samples += 1
             if samples == 3:
                 break

@@ -410,6 +410,17 @@ def test_the_rank_check_does_not_depend_on_the_units_of_the_constraints():
             bead_in_space(lambda x, y, z, s=scale: [s * (x - l), 2 * s * (x - l)])
 
 
+def test_the_rank_check_does_not_depend_on_the_units_of_each_constraint():
+    # 10²⁰ (x − l) = 0 and y = 0: rows (10²⁰, 0, 0) and (0, 1, 0), independent whatever the
+    # factor of the first; read against the largest singular value, y's row looked like
+    # rounding. The same pair with the small factor second, and a repeat, still refused.
+    for scale in (sp.Integer(10) ** 20, sp.Float("1e-12")):
+        assert len(bead_in_space(lambda x, y, z, s=scale: [s * (x - l), y]).multipliers) == 2
+        assert len(bead_in_space(lambda x, y, z, s=scale: [y, s * (x - l)]).multipliers) == 2
+        with pytest.raises(ConstraintError, match=r"constraint 1, .* not independent of the ones"):
+            bead_in_space(lambda x, y, z, s=scale: [s * (x - l), x - l])
+
+
 def test_constraints_whose_rows_are_not_real_everywhere_are_accepted_on_every_build():
     # A bead on the upper half of the unit circle, y = √(1 − x²), in the plane z = 0; and one on
     # a hemisphere of radius l, z = √(l² − x² − y²), in the plane x = 0. Their rows a hold
