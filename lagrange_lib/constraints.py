@@ -97,9 +97,9 @@ def _numeric_constraints(exprs, variables, rng):
     parameters = sorted(set().union(*(c.free_symbols for c in exprs)) - set(plain), key=str)
     values = dict(zip(parameters, rng.uniform(0.7, 1.6, len(parameters)).tolist(), strict=True))
     exprs = [c.subs(values) for c in exprs]
-    # scipy first, as lambdify does by default: besselj, gamma, erf and the like are in it.
-    f = sp.lambdify([plain], exprs, ["scipy", "numpy"])
-    fj = sp.lambdify([plain], sp.Matrix(exprs).jacobian(plain), ["scipy", "numpy"])
+    # numpy and scipy, lambdify's own default when scipy is there: besselj, gamma, erf, …
+    f = sp.lambdify([plain], exprs, ["numpy", "scipy"])
+    fj = sp.lambdify([plain], sp.Matrix(exprs).jacobian(plain), ["numpy", "scipy"])
 
     def residual(x):
         return np.asarray(f(x), dtype=float).ravel()

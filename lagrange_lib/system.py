@@ -463,7 +463,7 @@ class System:
         a = self._constraint_rows[0]
         symbols = sorted(a.free_symbols, key=str)
         coordinate = np.array([s in self._plain.q for s in symbols], dtype=bool)
-        rows = sp.lambdify(symbols, a, ["scipy", "numpy"])  # scipy: besselj, gamma, …
+        rows = sp.lambdify(symbols, a, ["numpy", "scipy"])  # scipy: besselj, gamma, …
         rng = np.random.default_rng(7)
         best = [0] * a.shape[0]
         samples = 0

@@ -439,11 +439,11 @@ def test_constraints_whose_rows_are_not_real_everywhere_are_accepted_on_every_bu
 
 
 def test_a_bead_on_a_small_numeric_hemisphere_is_accepted_and_a_repeat_of_it_refused():
-    # z = √(R² − x² − y²) with R a number has rows only where x² + y² < R²: for R = 1 or 3/5
-    # that is little or none of the box (0.3, 1.3)² the check draws from first. With the plane
+    # z = √(R² − x² − y²) with R a number has rows only where x² + y² < R²: for R = 1, 3/5 or
+    # 1/5 that is little or none of the box (0.3, 1.3)² the check draws from first. With the plane
     # x = y the set is independent, (x, y, ·)/z and (1, −1, 0); the hemisphere written twice
     # is not, wherever its row is real.
-    for radius in (1, sp.Rational(3, 5)):
+    for radius in (1, sp.Rational(3, 5), sp.Rational(1, 5)):
 
         def cap(x, y, z, radius=radius):
             return z - sp.sqrt(radius**2 - x**2 - y**2)
@@ -451,6 +451,14 @@ def test_a_bead_on_a_small_numeric_hemisphere_is_accepted_and_a_repeat_of_it_ref
         assert len(bead_in_space(lambda x, y, z, c=cap: [c(x, y, z), x - y]).multipliers) == 2
         with pytest.raises(ConstraintError, match=r"constraint 1, .* not independent of the ones"):
             bead_in_space(lambda x, y, z, c=cap: [c(x, y, z), 3 * c(x, y, z)])
+
+    # A radius l/√10 that is a parameter: only the coordinates' box is halved, not l's, or
+    # the cap would stay out of reach and the repeat go unjudged.
+    def small_cap(x, y, z):
+        return z - sp.sqrt(l**2 / 10 - x**2 - y**2)
+
+    with pytest.raises(ConstraintError, match=r"constraint 1, .* not independent of the ones"):
+        bead_in_space(lambda x, y, z: [small_cap(x, y, z), 3 * small_cap(x, y, z)])
     # Rows real only for x > 5, beyond every box drawn: not judged, so not wrongly refused.
     far = bead_in_space(lambda x, y, z: [sp.sqrt(x - 5) - 1, z])
     assert len(far.multipliers) == 2
