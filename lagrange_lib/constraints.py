@@ -125,7 +125,7 @@ def _ranks_on_the_constraint_set(residual, jacobian, size, rng, wanted=5, tries=
         # constraint, so 10⁹ x = 0 and y = 0 are two, whatever the units of each.
         J = jacobian(sol.x)
         norms = np.linalg.norm(J, axis=1, keepdims=True)
-        J = np.divide(J, norms, out=np.zeros_like(J), where=norms > 0)
+        J = J / np.where(norms > 0, norms, 1.0)  # a zero row stays zero
         s = np.linalg.svd(J, compute_uv=False)
         ranks.append(int(np.sum(s > 1e-7)))
         if len(ranks) == wanted:

@@ -690,10 +690,16 @@ def _check_span(t_span, t_eval):
     if not (np.isfinite(t0) and np.isfinite(t1)) or t1 == t0:
         raise StateError(f"t_span ({t0}, {t1}) must be two different finite times.")
     if t_eval is not None:
-        t_eval = np.asarray(t_eval, dtype=float)
+        wrong = StateError("t_eval must be a 1-d array of times inside t_span.")
+        try:
+            t_eval = np.asarray(t_eval, dtype=float)
+        except (TypeError, ValueError):
+            raise wrong from None
         lo, hi = min(t0, t1), max(t0, t1)
-        if t_eval.ndim != 1 or np.any(t_eval < lo - 1e-12) or np.any(t_eval > hi + 1e-12):
-            raise StateError("t_eval must be a 1-d array of times inside t_span.")
+        if t_eval.ndim != 1 or not np.all(np.isfinite(t_eval)):
+            raise wrong
+        if np.any(t_eval < lo - 1e-12) or np.any(t_eval > hi + 1e-12):
+            raise wrong
         t_eval = np.clip(t_eval, lo, hi)
     return (t0, t1), t_eval
 

@@ -480,7 +480,7 @@ class System:
             # Each row scaled to unit length: a constraint times a factor is the same one, so
             # 10²⁰ (x − l) = 0 beside y = 0 is not read as y's row being rounding.
             norms = np.linalg.norm(A, axis=1, keepdims=True)
-            A = np.divide(A, norms, out=np.zeros_like(A), where=norms > 0)
+            A = A / np.where(norms > 0, norms, 1.0)  # a zero row stays zero
             for k in range(1, A.shape[0] + 1):
                 sv = np.linalg.svd(A[:k], compute_uv=False)
                 best[k - 1] = max(best[k - 1], int(np.sum(sv > 1e-10)))

@@ -545,3 +545,35 @@ def test_a_crossing_shows_its_component_level_and_sense():
     assert repr(numerics.crossing(0, 0.5, 1)) == "crossing(y[0] = 0.5, upwards)"
     assert repr(numerics.crossing(2, -1.0, -1)) == "crossing(y[2] = -1.0, downwards)"
     assert repr(numerics.crossing(1)) == "crossing(y[1] = 0.0)"
+
+
+# --- the times asked for -----------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    "t_eval",
+    [
+        [-0.5, 0.0, 1.0],  # half a second before the start
+        [0.0, 1.0, 1.5],  # half a second after the end
+        [-0.5, 1.5],  # both
+        [[0.0, 0.5], [0.5, 1.0]],  # inside the span, but a table, not a list of times
+        ["soon"],  # not a number
+        [0.0, None],  # a missing time (NaN as floats)
+    ],
+    ids=["before", "after", "both", "2-d", "text", "missing"],
+)
+def test_times_outside_the_span_or_not_a_list_are_refused(t_eval):
+    model = cat.simple_pendulum().compile(PENDULUM)
+    message = re.escape("t_eval must be a 1-d array of times inside t_span.")
+    with pytest.raises(StateError, match=message):
+        numerics.simulate(model, [0.3, 0.0], (0.0, 1.0), t_eval=t_eval)
+
+
+def test_times_given_as_integers_come_back_as_floats_at_those_times():
+    # t_eval = [0, 1, 2] (ints): the trajectory's times are the floats 0.0, 1.0, 2.0, and a
+    # time within 1e-12 of an end is taken as that end.
+    model = cat.simple_pendulum().compile(PENDULUM)
+    run = numerics.simulate(model, [0.3, 0.0], (0, 2), t_eval=[0, 1, 2])
+    assert run.t.dtype == np.float64 and run.t.tolist() == [0.0, 1.0, 2.0]
+    edge = numerics.simulate(model, [0.3, 0.0], (0.0, 2.0), t_eval=[-1e-13, 2.0 + 1e-13])
+    assert edge.t.tolist() == [0.0, 2.0]
