@@ -381,6 +381,8 @@ def test_constraints_of_very_different_scales_are_each_counted():
     # gradient is e³⁰ ≈ 10¹³ in x, beside the 1 of z = 0. Read against the largest singular
     # value, the smaller row looked like rounding and one constraint went uncounted.
     assert K([sp.Float("1e9") * x, y], [x, y]) == 2
+    assert K([sp.Float("1e-9") * x], [x, y]) == 1  # a gradient of 10⁻⁹ is not rounding either
+    assert K([sp.Float("0.5") * x, y], [x, y]) == 2
     assert K([sp.log(x) + 30, z], [x, z]) == 2
     assert degrees_of_freedom([sp.Float("1e9") * x, y], [x, y, z]) == 1
 
