@@ -474,8 +474,7 @@ class BoundModel:
         """Cartesian positions: shape (N, dim) for one state, (m, N, dim) for states (2n, m)."""
         if self._points is None:
             raise LagrangeError("this model was compiled without particle positions.")
-        q = np.asarray(y, dtype=float)[: self.n]
-        return self._points(q, time)
+        return self._points(np.asarray(y)[: self.n], time)  # which takes the numbers as floats
 
     def check_state(self, y) -> np.ndarray:
         """y as a flat float array of length 2n, or a clear error."""

@@ -577,3 +577,99 @@ def test_times_given_as_integers_come_back_as_floats_at_those_times():
     assert run.t.dtype == np.float64 and run.t.tolist() == [0.0, 1.0, 2.0]
     edge = numerics.simulate(model, [0.3, 0.0], (0.0, 2.0), t_eval=[-1e-13, 2.0 + 1e-13])
     assert edge.t.tolist() == [0.0, 2.0]
+
+
+# --- energy and positions: defaults, missing parts, configurations written with sympy ------
+
+
+def test_the_energy_and_positions_of_a_moving_pivot_are_read_at_t_0_unless_told():
+    model = cat.driven_support_pendulum().compile(DRIVEN)
+    a, w, l = DRIVEN["a"], DRIVEN["omega"], DRIVEN["l"]
+    phi, phi_dot = 0.4, 1.1
+    y = np.array([phi, phi_dot])
+    T0, U0, _ = driven_by_hand(phi, phi_dot, 0.0)
+    _, U1, _ = driven_by_hand(phi, phi_dot, 0.5)
+    # h = T₂ − T₀ + U by hand, with T₀ = m v_P²/2 for the pivot's velocity v_P = −aω sin ωt.
+    m = DRIVEN["m"]
+    pivot_v = -a * w * np.sin(w * 0.5)
+    h1 = m * l**2 * phi_dot**2 / 2 - m * pivot_v**2 / 2 + U1
+    assert model.energy(y, 0.5) == pytest.approx(h1, rel=1e-12)
+    assert model.energy(y) == pytest.approx(T0 + U0, rel=1e-12), "at t = 0 the pivot is at rest"
+    assert abs(h1 - (T0 + U0)) > 0.2
+
+    def bob(time):
+        return [a * np.cos(w * time) + l * np.sin(phi), l * np.cos(phi)]
+
+    assert np.allclose(model.positions(y), [bob(0.0)], rtol=0, atol=1e-14)
+    assert np.allclose(model.positions(y, 0.5), [bob(0.5)], rtol=0, atol=1e-14)
+
+
+def test_points_of_time_are_read_at_t_0_unless_told_and_taken_from_sympy_numbers():
+    b, w = sp.symbols("b omega", positive=True)
+    x = sp.Symbol("x")
+    # A point carried along a line at b cos ωt, and a bob at the angle x from it, at length 1.
+    carried = sp.Matrix([b * sp.cos(w * t), 0])
+    code = numerics.generate_points(
+        [carried, carried + sp.Matrix([sp.sin(x), sp.cos(x)])], (x,), (b, w)
+    )
+    points = code.bind((0.5, 2.0))
+
+    def by_hand(angle, time):
+        c = 0.5 * np.cos(2.0 * time)
+        return [[c, 0.0], [c + np.sin(angle), np.cos(angle)]]
+
+    assert np.allclose(points([0.25]), by_hand(0.25, 0.0), rtol=0, atol=1e-15)
+    assert np.allclose(points([0.25], 1.0), by_hand(0.25, 1.0), rtol=0, atol=1e-15)
+    # A configuration a student writes with sympy, π/6, is taken as the float it stands for.
+    found = points([sp.pi / 6])
+    assert found.dtype == np.float64
+    assert np.allclose(found, by_hand(np.pi / 6, 0.0), rtol=0, atol=1e-15)
+    many = points(np.array([[sp.Rational(1, 4), sp.pi]], dtype=object))
+    assert many.dtype == np.float64 and many.shape == (2, 2, 2)
+    assert np.allclose(many[1], by_hand(np.pi, 0.0), rtol=0, atol=1e-15)
+
+
+def test_no_points_give_an_empty_array_of_the_dimension_at_one_or_many_configurations():
+    plain = sp.Symbol("x")
+    points = numerics.generate_points([], (plain,), (), dimension=3).bind(())
+    assert points([0.3]).shape == (0, 3)
+    assert points(np.zeros((1, 5))).shape == (5, 0, 3)
+
+
+def test_a_model_without_energy_or_positions_says_so_when_asked_for_them():
+    model = bare_oscillator(energy=False)
+    with pytest.raises(LagrangeError, match="compiled without an energy function"):
+        model.energy([1.0, 0.0])
+    with pytest.raises(LagrangeError, match="compiled without particle positions"):
+        model.positions([1.0, 0.0])
+
+
+def test_four_oscillators_on_a_moving_support_gain_the_work_of_its_motion_at_each_time():
+    # Two particles on springs to a support that moves as a cos ωt along x: four coordinates,
+    # so the accelerations are solved numerically and dh/dt = ∂U/∂t is integrated beside them.
+    x1, y1, x2, y2 = q = coordinates("x1 y1 x2 y2")
+    m, k, a, w = sp.symbols("m k a omega", positive=True)
+    support = sp.Matrix([a * sp.cos(w * t), 0])
+    r1, r2 = sp.Matrix([x1, y1]), sp.Matrix([x2, y2])
+    d1, d2 = r1 - support, r2 - support
+    s = System([Particle(m, r1), Particle(m, r2)], q, potential=k * (d1.dot(d1) + d2.dot(d2)) / 2)
+    p = {"m": 1.0, "k": 4.0, "a": 0.3, "omega": 1.3}
+    times = np.linspace(0, 5, 501)
+    start = np.array([1.0, -0.5, 0.2, 0.8, 0.0, 0.3, -1.0, 0.4])
+    run = s.simulate(p, start, (0, 5), t_eval=times)
+    assert not run.model.code.solved and run.model.code.has_work
+    w0, a_, om = np.sqrt(p["k"] / p["m"]), p["a"], p["omega"]
+    forced = a_ * w0**2 / (w0**2 - om**2)  # the amplitude of the forced motion along x
+    for i in range(4):
+        x0, v0 = start[i], start[4 + i]
+        shift = forced if i in (0, 2) else 0.0
+        x = (x0 - shift) * np.cos(w0 * times) + v0 / w0 * np.sin(w0 * times)
+        x += shift * np.cos(om * times)
+        assert np.allclose(run.q[i], x, rtol=0, atol=1e-9)
+    # h = T + U; by hand along the motion, and the change of h is the work the support does.
+    cx = a_ * np.cos(om * times)
+    X, Y, V = run.q[[0, 2]], run.q[[1, 3]], run.qdot
+    h = p["m"] * np.sum(V**2, axis=0) / 2 + p["k"] * np.sum((X - cx) ** 2 + Y**2, axis=0) / 2
+    assert np.allclose(run.energy, h, rtol=1e-10)
+    assert np.ptp(h) > 0.5
+    assert np.allclose(run.work, h - h[0], rtol=0, atol=1e-8)
