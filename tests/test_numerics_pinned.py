@@ -624,6 +624,9 @@ def test_points_of_time_are_read_at_t_0_unless_told_and_taken_from_sympy_numbers
     found = points([sp.pi / 6])
     assert found.dtype == np.float64
     assert np.allclose(found, by_hand(np.pi / 6, 0.0), rtol=0, atol=1e-15)
+    at_half = points([0.25], sp.Rational(1, 2))
+    assert at_half.dtype == np.float64
+    assert np.allclose(at_half, by_hand(0.25, 0.5), rtol=0, atol=1e-15)
     many = points(np.array([[sp.Rational(1, 4), sp.pi]], dtype=object))
     assert many.dtype == np.float64 and many.shape == (2, 2, 2)
     assert np.allclose(many[1], by_hand(np.pi, 0.0), rtol=0, atol=1e-15)
@@ -673,3 +676,34 @@ def test_four_oscillators_on_a_moving_support_gain_the_work_of_its_motion_at_eac
     assert np.allclose(run.energy, h, rtol=1e-10)
     assert np.ptp(h) > 0.5
     assert np.allclose(run.work, h - h[0], rtol=0, atol=1e-8)
+
+
+def test_the_energy_at_a_state_and_time_written_with_sympy_numbers_is_a_float():
+    model = cat.driven_support_pendulum().compile(DRIVEN)
+    found = model.energy([sp.pi / 4, sp.Rational(11, 10)], sp.Rational(1, 2))
+    assert isinstance(found, float | np.floating)
+    assert found == pytest.approx(model.energy([np.pi / 4, 1.1], 0.5), rel=1e-14)
+    scale = model.energy_scale([sp.pi / 4, 1], sp.Rational(1, 2))
+    assert scale.dtype == np.float64
+
+
+def test_a_start_written_with_sympy_numbers_moves_as_the_same_start_in_floats():
+    model = cat.simple_pendulum().compile(PENDULUM)
+    times = np.linspace(0, 1, 11)
+    exact = numerics.simulate(model, [sp.pi / 6, sp.Rational(1, 2)], (0, 1), t_eval=times)
+    floats = numerics.simulate(model, [float(sp.pi / 6), 0.5], (0, 1), t_eval=times)
+    assert np.array_equal(exact.q, floats.q) and np.array_equal(exact.qdot, floats.qdot)
+
+
+def test_a_start_of_the_wrong_length_or_not_numbers_is_refused_saying_what_a_state_holds():
+    model = cat.double_pendulum().compile({"m1": 1, "m2": 1, "l1": 1, "l2": 1, "g": 9.81})
+    names = ", ".join(model.coordinate_names)
+    message = (
+        f"a state holds 4 numbers (the coordinates {names} and their velocities); got shape (3,)."
+    )
+    with pytest.raises(StateError, match=re.escape(message)):
+        numerics.simulate(model, [0.1, 0.2, 0.3], (0, 1))
+    with pytest.raises(
+        StateError, match=re.escape("the state ['a', 'b', 'c', 'd'] is not a sequence of numbers.")
+    ):
+        numerics.simulate(model, ["a", "b", "c", "d"], (0, 1))
