@@ -752,6 +752,16 @@ def simulate(
     -------
     Trajectory
         The motion, with its energy balance; dense output is kept for ``resample``.
+
+    Raises
+    ------
+    lagrange_lib.errors.StateError
+        For a start that is not 2n finite numbers, a malformed span or ``t_eval``, or a
+        motion that leaves the states where the equations of motion are real.
+    lagrange_lib.errors.SingularMassMatrixError
+        If the mass matrix becomes singular on the way.
+    lagrange_lib.errors.LagrangeError
+        If the integrator fails (a motion that blows up).
     """
     y0 = model.check_state(initial)
     t_span, t_eval = _check_span(t_span, t_eval)
@@ -766,6 +776,20 @@ def simulate(
     except np.linalg.LinAlgError:
         raise SingularMassMatrixError(
             "the mass matrix became singular during the motion."
+        ) from None
+    except ZeroDivisionError:  # the accelerations solved symbolically divide by det M
+        raise SingularMassMatrixError(
+            "the mass matrix became singular during the motion (division by zero)."
+        ) from None
+    except (ValueError, TypeError) as error:
+        # math.sqrt, math.log … outside their domain, or a complex rate (a fractional power
+        # of a negative number) that solve_ivp cannot take as a float
+        if "math domain error" not in str(error) and "complex" not in str(error):
+            raise
+        raise StateError(
+            "the motion left the states where the equations of motion are real (a root, power "
+            "or logarithm of a number outside its domain); keep it where the potential and the "
+            "positions are defined, or stop it there with an event."
         ) from None
     if sol.status < 0:
         raise LagrangeError(f"the integration failed: {sol.message}")

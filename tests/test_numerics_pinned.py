@@ -707,3 +707,53 @@ def test_a_start_of_the_wrong_length_or_not_numbers_is_refused_saying_what_a_sta
         StateError, match=re.escape("the state ['a', 'b', 'c', 'd'] is not a sequence of numbers.")
     ):
         numerics.simulate(model, ["a", "b", "c", "d"], (0, 1))
+
+
+# --- a motion that reaches a singular mass matrix, leaves the real states or blows up -------
+
+
+def test_a_motion_that_reaches_a_singular_mass_matrix_is_stopped_with_that_reason():
+    # A bead at (x²/2, 0): T = x² ẋ²/2 vanishes at x = 0, where one coordinate's acceleration,
+    # solved symbolically, divides by zero; with three more coordinates, the numeric solve fails.
+    x, y, z, w = coordinates("x y z w")
+    bead = Particle(1, sp.Matrix([x**2 / 2, 0]))
+    one = System([bead], [x], potential=0)
+    with pytest.raises(SingularMassMatrixError, match=r"became singular during the motion \("):
+        one.simulate({}, [0.0, 1.0], (0, 1))
+    four = System(
+        [Particle(1, sp.Matrix([x**2 / 2, y])), Particle(1, sp.Matrix([z, w]))], [x, y, z, w]
+    )
+    assert not four.compile({}).code.solved
+    with pytest.raises(SingularMassMatrixError, match=r"became singular during the motion\.$"):
+        four.simulate({}, [0.0, 0, 0, 0, 1.0, 0, 0, 0], (0, 1))
+
+
+_X, _K = sp.Symbol("x"), sp.Symbol("k", positive=True)
+
+
+@pytest.mark.parametrize(
+    ("potential", "parameters", "start"),
+    [
+        (_K * _X ** sp.Rational(5, 2), {"k": 1.0}, [0.1, -1.0]),
+        (-sp.sqrt(1 - _X**2), {}, [0.99, 1.0]),
+    ],
+    ids=["fractional power below 0", "root beyond its domain"],
+)
+def test_a_motion_that_leaves_the_real_states_is_stopped_saying_so(potential, parameters, start):
+    # A Hertz contact k x^(5/2), entered at speed 1 from x = 0.1, and a well −√(1 − x²)
+    # left through x = 1: the force stops being real during the motion.
+    (x,) = coordinates("x")
+    s = System([Particle(1, sp.Matrix([x, 0]))], [x], potential=potential.subs(_X, x))
+    model = s.compile(parameters)
+    assert np.all(np.isfinite(model.rhs(0.0, start))), "the start itself is fine"
+    message = "the motion left the states where the equations of motion are real"
+    with pytest.raises(StateError, match=message):
+        numerics.simulate(model, start, (0, 1))
+
+
+def test_a_single_motion_that_blows_up_reports_the_failed_integration():
+    # ẍ = x³ from x = 1, ẋ = 1/√2: x = 1/(1 − t/√2) is infinite at t = √2.
+    (x,) = coordinates("x")
+    s = System([Particle(1, sp.Matrix([x, 0]))], [x], potential=-(x**4) / 4)
+    with pytest.raises(LagrangeError, match=r"^the integration failed: \w+"):
+        s.simulate({}, [1.0, 1 / np.sqrt(2)], (0, 3))
