@@ -123,6 +123,26 @@ def test_a_key_that_is_neither_coordinate_nor_velocity_keeps_its_own_name():
         s.initial_state({phi: 0.1, theta: 2.0})
 
 
+@pytest.mark.parametrize("initial", ["0.1, 0.0", None], ids=["text", "none"])
+def test_an_initial_state_given_as_text_or_none_is_refused_as_neither_dict_nor_sequence(initial):
+    s = driven_pendulum()
+    message = f"initial must be a dict or a sequence of numbers, got {initial!r}."
+    with pytest.raises(StateError, match=re.escape(message)):
+        s.initial_state(initial)
+
+
+def test_an_initial_state_of_words_is_refused_and_one_of_sympy_numbers_is_floats():
+    s = driven_pendulum()
+    with pytest.raises(
+        StateError, match=re.escape("the initial state ['up', 'still'] is not made")
+    ):
+        s.initial_state(["up", "still"])
+    state = s.initial_state([sp.pi / 6, sp.Rational(1, 2)])
+    assert state.dtype == np.float64 and state.tolist() == [float(sp.pi / 6), 0.5]
+    keyed = s.initial_state({"phi": sp.pi / 6})
+    assert keyed.dtype == np.float64 and keyed.tolist() == [float(sp.pi / 6), 0.0]
+
+
 # --- the solver settings reach scipy ------------------------------------------------------------
 
 
