@@ -328,7 +328,7 @@ class ModelCode:
 
     def bind(self, values: Sequence[float], points: BoundPoints | None = None) -> BoundModel:
         """The model with numbers for its parameters (in the order of ``parameters``)."""
-        numbers = tuple(float(v) for v in values)
+        numbers = _values_in_order(self.parameters, values)
         return BoundModel(self, numbers, self.factory(*numbers), points)
 
 
@@ -359,6 +359,18 @@ def _with_power(rhs: FunctionSpec, spec: ModelSpec, canon: Canonical) -> Functio
         return FunctionSpec("rhs_work", "state", "solved", (*rhs.expressions, canon(spec.power)))
     # A linear rhs returns [q̇, q̈]; the power is appended by the caller (see simulate).
     return FunctionSpec("power_scalar", "state", "values", (canon(spec.power),))
+
+
+def _values_in_order(parameters: Sequence, values: Sequence[float]) -> tuple[float, ...]:
+    """One float for each of ``parameters``, in their order, or an error naming them."""
+    numbers = tuple(float(v) for v in values)
+    if len(numbers) != len(parameters):
+        names = ", ".join(map(str, parameters)) or "none"
+        raise ParameterError(
+            f"the generated code takes {len(parameters)} parameter value(s), in the order "
+            f"{names}; got {len(numbers)}."
+        )
+    return numbers
 
 
 def _not_real(y, time) -> StateError:
@@ -521,7 +533,7 @@ class PointsCode:
 
     def bind(self, values: Sequence[float]) -> BoundPoints:
         """The points with numbers for the parameters (in the order of ``parameters``)."""
-        numbers = tuple(float(v) for v in values)
+        numbers = _values_in_order(self.parameters, values)
         return BoundPoints(self, self.factory(*numbers))
 
 

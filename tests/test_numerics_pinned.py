@@ -17,6 +17,7 @@ from scipy.integrate import DOP853, solve_ivp
 import lagrange_lib.numerics as numerics
 from lagrange_lib import (
     LagrangeError,
+    ParameterError,
     Particle,
     SingularMassMatrixError,
     StateError,
@@ -757,3 +758,18 @@ def test_a_single_motion_that_blows_up_reports_the_failed_integration():
     s = System([Particle(1, sp.Matrix([x, 0]))], [x], potential=-(x**4) / 4)
     with pytest.raises(LagrangeError, match=r"^the integration failed: \w+"):
         s.simulate({}, [1.0, 1 / np.sqrt(2)], (0, 3))
+
+
+def test_generated_code_bound_to_too_few_or_too_many_values_names_its_parameters():
+    s = cat.simple_pendulum()
+    names = ", ".join(map(str, s.parameters))
+    code, points = s._model_code, s._positions_code
+    for bind, count in ((code.bind, 2), (code.bind, 4), (points.bind, 1)):
+        message = f"takes 3 parameter value(s), in the order {names}; got {count}."
+        with pytest.raises(ParameterError, match=re.escape(message)):
+            bind([1.0] * count)
+    x = sp.Symbol("x")
+    bare = numerics.generate_points([sp.Matrix([x, 0])], (x,), ())
+    with pytest.raises(ParameterError, match=re.escape("in the order none; got 1.")):
+        bare.bind([2.0])
+    assert np.array_equal(bare.bind(())([0.5]), [[0.5, 0.0]])
