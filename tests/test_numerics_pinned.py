@@ -7,7 +7,9 @@ energy, resampling, ensembles and the errors they raise, each against a hand com
 from __future__ import annotations
 
 import dataclasses
+import math
 import re
+import traceback
 
 import numpy as np
 import pytest
@@ -773,3 +775,88 @@ def test_generated_code_bound_to_too_few_or_too_many_values_names_its_parameters
     with pytest.raises(ParameterError, match=re.escape("in the order none; got 1.")):
         bare.bind([2.0])
     assert np.array_equal(bare.bind(())([0.5]), [[0.5, 0.0]])
+
+
+# --- the generated code: its source, its tracebacks, its points and sizes -------------------
+
+
+def test_the_source_of_generated_code_is_the_code_that_runs():
+    s = cat.simple_pendulum()
+    for code, args in ((s._model_code, (0.3, [0.4, -1.2])), (s._positions_code, (0.3, [0.4]))):
+        namespace = {"math": math, "numpy": np}
+        exec(code.source, namespace)
+        values = (9.81, 1.0, 1.0)
+        shown = namespace["factory"](*values)
+        running = code.factory(*values)
+        assert shown.keys() == running.keys() and shown.keys()
+        for name in shown:
+            if name.endswith("_many"):
+                assert np.array_equal(shown[name](*args), running[name](*args)), name
+
+
+def test_an_error_inside_generated_code_points_at_its_line_and_names_the_model_or_points():
+    # √(1 − x²) is not real at x = 2: math.sqrt raises inside the generated rhs. A radius
+    # √(b − 2) is not real for b = 1: it is evaluated when the points are bound.
+    x = sp.Symbol("x")
+    b = sp.Symbol("b", positive=True)
+    (q,) = coordinates("x")
+    s = System([Particle(1, sp.Matrix([q, 0]))], [q], potential=-sp.sqrt(1 - q**2))
+    model = s.compile({})
+    with pytest.raises(ValueError, match="math domain error") as failure:
+        model.functions["rhs"](0.0, [2.0, 0.0])
+    frame = traceback.extract_tb(failure.value.__traceback__)[-1]
+    assert frame.filename.startswith("<lagrange_lib generated model ")
+    assert "math.sqrt" in frame.line
+    code = numerics.generate_points([sp.Matrix([x, 0])], (x,), (b,), sizes=[sp.sqrt(b - 2)])
+    with pytest.raises(ValueError, match="math domain error") as failure:
+        code.bind([1.0])
+    frame = traceback.extract_tb(failure.value.__traceback__)[-1]
+    assert frame.filename.startswith("<lagrange_lib generated points ")
+    assert "math.sqrt" in frame.line
+
+
+def test_generated_points_keep_their_sizes_and_bind_them_to_their_values():
+    x = sp.Symbol("x")
+    b, c = sp.symbols("b c", positive=True)
+    code = numerics.generate_points([sp.Matrix([x, 0])], (x,), (b, c), sizes=[b / 2, c**2, 1])
+    assert code.sizes == (b / 2, c**2, sp.Integer(1)) and code.dimension == 2
+    bound = code.bind([3.0, 0.5])
+    assert bound.sizes.tolist() == [1.5, 0.25, 1.0]
+
+
+def test_points_of_different_dimensions_are_refused_and_no_points_have_dimension_0():
+    x = sp.Symbol("x")
+    message = "points of different dimensions [2, 3] cannot be stacked."
+    with pytest.raises(LagrangeError, match=re.escape(message)):
+        numerics.generate_points([sp.Matrix([x, 0]), sp.Matrix([x, 0, 1])], (x,), ())
+    with pytest.raises(LagrangeError, match=re.escape(message)):
+        numerics.generate_points([sp.Matrix([x, 0])], (x,), (), dimension=3)
+    none = numerics.generate_points([], (x,), ())
+    assert none.dimension == 0
+    assert none.bind(())([0.1]).shape == (0, 0)
+
+
+def test_a_spec_with_a_kinetic_energy_but_no_potential_has_no_energy_scale():
+    x, v = sp.symbols("x v", real=True)
+    spec = numerics.ModelSpec(
+        M=sp.Matrix([[1]]),
+        F=sp.Matrix([0]),
+        q=(x,),
+        qdot=(v,),
+        parameters=(),
+        names=("x",),
+        solved=sp.Matrix([0]),
+        kinetic=v**2 / 2,
+    )
+    model = numerics.generate(spec).bind(())
+    assert "scale_many" not in model.functions
+    with pytest.raises(LagrangeError, match="compiled without kinetic and potential energy"):
+        model.energy_scale([1.0, 2.0])
+
+
+def test_constraints_kept_by_multipliers_still_give_positions_and_only_they_a_rate():
+    model = guided_particle().compile(GUIDED)
+    a = GUIDED["a"]
+    assert model.stabilisation is not None and model.stabilisation > 0
+    assert np.allclose(model.positions([a, -0.3, 0.0, 0.0]), [[a, -0.3]], rtol=0, atol=1e-15)
+    assert cat.simple_pendulum().compile(PENDULUM).stabilisation is None
