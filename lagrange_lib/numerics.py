@@ -265,8 +265,7 @@ def _python_function(fn: FunctionSpec, n: int, vectorised: bool, canon: Canonica
 
 def _write_factory(functions: Sequence[tuple[FunctionSpec, bool]], n: int, canon: Canonical):
     """`def factory(_p0, …):` holding every function, returning them by name."""
-    params = ", ".join(map(str, canon.p)) + ("," if len(canon.p) == 1 else "")
-    lines = [f"def factory({params}):"]
+    lines = [f"def factory({', '.join(map(str, canon.p))}):"]
     names = []
     for fn, vectorised in functions:
         body = _python_function(fn, n, vectorised, canon)

@@ -7,6 +7,7 @@ energy, resampling, ensembles and the errors they raise, each against a hand com
 from __future__ import annotations
 
 import dataclasses
+import inspect
 import math
 import re
 import traceback
@@ -822,6 +823,20 @@ def test_generated_points_keep_their_sizes_and_bind_them_to_their_values():
     assert code.sizes == (b / 2, c**2, sp.Integer(1)) and code.dimension == 2
     bound = code.bind([3.0, 0.5])
     assert bound.sizes.tolist() == [1.5, 0.25, 1.0]
+    whole = numerics.generate_points([sp.Matrix([x, 0])], (x,), (), sizes=[1, 2]).bind(())
+    assert whole.sizes.dtype == np.float64 and whole.sizes.tolist() == [1.0, 2.0]
+
+
+def test_the_source_of_a_generated_function_can_be_read_back():
+    # A reader may ask to see the code the library wrote: inspect reads it from linecache.
+    model = cat.simple_pendulum().compile(PENDULUM)
+    text = inspect.getsource(model.functions["rhs"])
+    assert text.startswith("    def rhs(t, y):\n") and text.count("\n") == 4
+    assert "math.sin(_q0)" in text and text.endswith("]\n")
+    (x,) = coordinates("x")
+    k = sp.Symbol("k", positive=True)
+    one = System([Particle(1, sp.Matrix([x, 0]))], [x], potential=k * x**2 / 2)
+    assert inspect.getsource(one._model_code.factory).startswith("def factory(_p0):\n")
 
 
 def test_points_of_different_dimensions_are_refused_and_no_points_have_dimension_0():
