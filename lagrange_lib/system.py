@@ -688,6 +688,19 @@ class System:
                     f"the sketch uses {names}, which is neither a coordinate nor a parameter "
                     "of the system; draw with the system's own symbols."
                 )
+        for size in self._layout.sizes:
+            size = sp.sympify(size)
+            coords = {
+                f for f in size.atoms(sp.core.function.AppliedUndef) if f in self.coordinates
+            }
+            rest = size.xreplace({c: sp.Dummy() for c in coords})
+            moving = coords | (rest.free_symbols & {t})
+            if moving:
+                names = ", ".join(sorted(map(str, moving)))
+                raise PositionError(
+                    f"the sketch draws a radius {size} that changes with {names}; a radius is "
+                    "drawn once for the parameters' values, so write it with parameters alone."
+                )
 
     def compile(
         self, parameters: Mapping, stabilisation: float = DEFAULT_STABILISATION

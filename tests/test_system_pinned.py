@@ -15,8 +15,8 @@ import sympy as sp
 from scipy.integrate import solve_ivp
 
 from lagrange_lib import Particle, System, coordinates, t
-from lagrange_lib.errors import StateError
-from lagrange_lib.sketch import Rod, Support
+from lagrange_lib.errors import PositionError, StateError
+from lagrange_lib.sketch import Circle, Pulley, Rod, Support
 
 M, L, G, A, NU = sp.symbols("m l g a nu", positive=True)
 DRIVEN = {"m": 1.0, "l": 0.8, "g": 9.81, "a": 0.3, "nu": 2.0}
@@ -89,6 +89,25 @@ def test_drawing_points_refuse_a_complex_configuration_rather_than_drop_its_imag
     _, points, _ = driven_pendulum().drawing(DRIVEN)
     with pytest.raises(TypeError, match="complex"):
         points([[0.4 + 0.1j]], [0.0])
+
+
+@pytest.mark.parametrize(
+    ("radius", "names"), [(L * (1 + t), "t"), (L * sp.Symbol("phi"), "phi(t)")], ids=["t", "phi"]
+)
+def test_a_drawn_radius_that_changes_with_time_or_a_coordinate_is_refused(radius, names):
+    # A radius is evaluated once, when the values are bound: one that moves would be drawn
+    # frozen at t = 0, q = 0.
+    (phi,) = coordinates("phi")
+    radius = radius.subs(sp.Symbol("phi"), phi)
+    bob = L * sp.Matrix([sp.sin(phi), -sp.cos(phi)])
+    message = (
+        f"the sketch draws a radius {radius} that changes with {names}; a radius is drawn once"
+    )
+    with pytest.raises(PositionError, match=re.escape(message)):
+        System([Particle(M, bob)], [phi], potential=0, sketch=[Circle(sp.Matrix([0, 0]), radius)])
+    s = System([Particle(M, bob)], [phi], potential=0, sketch=[Pulley(sp.Matrix([0, 0]), L / 2)])
+    _, _, sizes = s.drawing({"l": 0.8, "m": 1.0})
+    assert sizes.tolist() == [0.4]
 
 
 # --- refused configurations say what was given ------------------------------------------------
