@@ -133,18 +133,22 @@ def solve_jointly(M: sp.Matrix, F: sp.Matrix, coords: Sequence) -> sp.Matrix:
     F = sp.Matrix(F)
     if all(M[i, j] == 0 for i in range(n) for j in range(n) if i != j):  # diagonal: divide
         return sp.Matrix(n, F.shape[1], lambda i, k: F[i, k] / M[i, i])
+    dependent = SingularMassMatrixError(
+        "the mass matrix is singular (det M = 0): the coordinates "
+        f"{', '.join(map(str, coords))} are not independent; drop one."
+    )
     if n <= 3:
         det = sp.factor_terms(tidy(M.det(method="berkowitz")))
         if is_zero(det):
-            raise SingularMassMatrixError(
-                "the mass matrix is singular (det M = 0): the coordinates "
-                f"{', '.join(map(str, coords))} are not independent; drop one."
-            )
+            raise dependent
         adj = M.adjugate()
         return sp.Matrix(
             n, F.shape[1], lambda i, k: sp.Add(*[adj[i, j] * F[j, k] for j in range(n)]) / det
         )
-    return M.LUsolve(F)
+    try:
+        return M.LUsolve(F)
+    except NonInvertibleMatrixError:
+        raise dependent from None
 
 
 def solve_accelerations(equations, coords) -> dict:

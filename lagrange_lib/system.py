@@ -690,9 +690,7 @@ class System:
                 )
         for size in self._layout.sizes:
             size = sp.sympify(size)
-            coords = {
-                f for f in size.atoms(sp.core.function.AppliedUndef) if f in self.coordinates
-            }
+            coords = {f for f in size.atoms(sp.core.function.AppliedUndef) if f in self.coordinates}
             rest = size.xreplace({c: sp.Dummy() for c in coords})
             moving = coords | (rest.free_symbols & {t})
             if moving:

@@ -204,6 +204,34 @@ def test_a_constraint_that_is_not_an_expression_is_refused_as_a_constraint():
         pfaffian_form("x", [x])
 
 
+# --- solve_jointly: q̈ = M⁻¹ F ------------------------------------------------------------
+
+
+def test_equations_listed_in_another_order_than_the_coordinates_are_solved_all_the_same():
+    # Equation 1 holds ÿ and equation 2 ẍ: M = [[0, m], [m, 0]] has no diagonal, yet is regular.
+    x, y = coordinates("x y")
+    k = sp.Symbol("k", positive=True)
+    found = solve_accelerations([m * y.diff(t, 2) + k * y, m * x.diff(t, 2) + k * x], [x, y])
+    assert found == {x.diff(t, 2): -k * x / m, y.diff(t, 2): -k * y / m}
+
+
+@pytest.mark.parametrize("n", [3, 4, 5], ids=["adjugate", "LU", "LU of 5"])
+def test_dependent_coordinates_are_refused_naming_them_on_either_branch_of_the_solve(n):
+    # A particle at (q1 + q2, q3) and the rest each on a line: rows 1 and 2 of M are equal,
+    # none is zero, so the solve itself finds M singular (by its determinant up to three
+    # coordinates, by LU beyond).
+    q = coordinates(" ".join(f"q{i}" for i in range(1, n + 1)))
+    T = m * ((q[0] + q[1]).diff(t) ** 2 + q[2].diff(t) ** 2) / 2
+    T += sum(m * c.diff(t) ** 2 / 2 for c in q[3:])
+    qdd = [c.diff(t, 2) for c in q]
+    M = sp.Matrix(n, n, lambda i, j: sp.diff(T, q[i].diff(t), q[j].diff(t)))
+    assert all(any(M[i, j] != 0 for j in range(n)) for i in range(n)) and M.det() == 0
+    names = ", ".join(f"q{i}(t)" for i in range(1, n + 1))
+    message = f"the coordinates {names} are not independent; drop one."
+    with pytest.raises(SingularMassMatrixError, match=re.escape(message)):
+        solve_accelerations([M.row(i).dot(sp.Matrix(qdd)) for i in range(n)], q)
+
+
 # --- solve_with_multipliers: M q̈ = F + aᵀ λ with a q̈ = c ---------------------------------
 
 
