@@ -15,8 +15,10 @@ from lagrange_lib import (
     ConstraintError,
     LagrangeError,
     LagrangeTypeError,
+    Particle,
     PositionError,
     SingularMassMatrixError,
+    System,
     coordinates,
     energy_function,
     generalized_forces,
@@ -213,6 +215,20 @@ def test_equations_listed_in_another_order_than_the_coordinates_are_solved_all_t
     k = sp.Symbol("k", positive=True)
     found = solve_accelerations([m * y.diff(t, 2) + k * y, m * x.diff(t, 2) + k * x], [x, y])
     assert found == {x.diff(t, 2): -k * x / m, y.diff(t, 2): -k * y / m}
+
+
+def test_a_mass_matrix_that_is_a_sum_of_terms_in_q_is_differentiated_term_by_term():
+    # A bead m on the wire y = a x², the wire carried by a block M at x along the floor:
+    # M(x) = M + m + 4a²m x², a sum whose last term alone depends on x. By hand,
+    # (M + m + 4a²m x²) ẍ = −4a²m x ẋ² − 2 a g m x.
+    (x,) = coordinates("x")
+    block, a = sp.symbols("M a", positive=True)
+    bead = Particle(m, sp.Matrix([x, a * x**2]))
+    s = System([bead, Particle(block, sp.Matrix([x, 0]))], [x], potential=m * g * a * x**2)
+    M, F = s.equations_of_motion
+    assert sp.expand(M[0, 0] - (block + m + 4 * a**2 * m * x**2)) == 0
+    by_hand = -4 * a**2 * m * x * x.diff(t) ** 2 - 2 * a * g * m * x
+    assert sp.expand(F[0] - by_hand) == 0
 
 
 @pytest.mark.parametrize("n", [3, 4, 5], ids=["adjugate", "LU", "LU of 5"])

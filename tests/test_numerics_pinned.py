@@ -875,3 +875,31 @@ def test_constraints_kept_by_multipliers_still_give_positions_and_only_they_a_ra
     assert model.stabilisation is not None and model.stabilisation > 0
     assert np.allclose(model.positions([a, -0.3, 0.0, 0.0]), [[a, -0.3]], rtol=0, atol=1e-15)
     assert cat.simple_pendulum().compile(PENDULUM).stabilisation is None
+
+
+# --- parameter values -----------------------------------------------------------------------
+
+
+def test_a_system_without_parameters_takes_none_or_an_empty_dict_for_its_values():
+    (x,) = coordinates("x")
+    s = System([Particle(1, sp.Matrix([x, 0]))], [x], potential=x**2 / 2)
+    assert s.parameters == ()
+    for values in (None, {}):
+        assert s.compile(values).rhs(0.0, [1.0, 0.0]).tolist() == [0.0, -1.0]
+
+
+def test_parameter_values_that_are_not_a_dict_given_twice_or_unknown_are_named():
+    s = cat.simple_pendulum()
+    message = "parameters must be a dict of numbers keyed by name, got [1.0, 1.0, 9.81]."
+    with pytest.raises(ParameterError, match=re.escape(message)):
+        s.compile([1.0, 1.0, 9.81])
+    m = next(p for p in s.parameters if str(p) == "m")
+    with pytest.raises(ParameterError, match=re.escape("parameter m is given twice.")):
+        s.compile({**PENDULUM, m: 2.0})
+    message = "unknown parameter(s) k; the parameters are g, l, m."
+    with pytest.raises(ParameterError, match=re.escape(message)):
+        s.compile({**PENDULUM, "k": 2.0})
+    (x,) = coordinates("x")
+    bare = System([Particle(1, sp.Matrix([x, 0]))], [x], potential=x**2 / 2)
+    with pytest.raises(ParameterError, match=re.escape("the parameters are none.")):
+        bare.compile({"k": 2.0})
