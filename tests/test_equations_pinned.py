@@ -19,6 +19,7 @@ from lagrange_lib import (
     PositionError,
     SingularMassMatrixError,
     System,
+    christoffel_forcing,
     coordinates,
     energy_function,
     generalized_forces,
@@ -229,6 +230,27 @@ def test_a_mass_matrix_that_is_a_sum_of_terms_in_q_is_differentiated_term_by_ter
     assert sp.expand(M[0, 0] - (block + m + 4 * a**2 * m * x**2)) == 0
     by_hand = -4 * a**2 * m * x * x.diff(t) ** 2 - 2 * a * g * m * x
     assert sp.expand(F[0] - by_hand) == 0
+
+
+def test_the_caldirola_kanai_lagrangian_gives_the_damped_oscillator():
+    # L = e^{γt} (m ẋ²/2 − k x²/2): the mass matrix depends on t, yet nothing moves the
+    # frame (b = 0, T₀ = 0). Lagrange's equation is ẍ + γ ẋ + (k/m) x = 0.
+    (x,) = coordinates("x")
+    k, gamma = sp.symbols("k gamma", positive=True)
+    grow = sp.exp(gamma * t)
+    s = System([Particle(m * grow, sp.Matrix([x, 0]))], [x], potential=k * grow * x**2 / 2)
+    assert s.mass_matrix[0, 0].has(t)
+    found = s.accelerations[x.diff(t, 2)]
+    assert sp.simplify(found - (-gamma * x.diff(t) - k * x / m)) == 0
+
+
+def test_a_kinetic_or_potential_part_that_is_not_an_expression_is_named():
+    (x,) = coordinates("x")
+    M, b = sp.Matrix([[m]]), sp.Matrix([0])
+    with pytest.raises(LagrangeTypeError, match=re.escape("T₀ must be a scalar expression")):
+        christoffel_forcing(M, b, [1, 2], 0, None, [x])
+    with pytest.raises(LagrangeTypeError, match=re.escape("the potential must be a scalar")):
+        christoffel_forcing(M, b, 0, [1, 2], None, [x])
 
 
 @pytest.mark.parametrize("n", [3, 4, 5], ids=["adjugate", "LU", "LU of 5"])
