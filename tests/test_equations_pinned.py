@@ -244,6 +244,27 @@ def test_the_caldirola_kanai_lagrangian_gives_the_damped_oscillator():
     assert sp.simplify(found - (-gamma * x.diff(t) - k * x / m)) == 0
 
 
+def test_a_christoffel_symbol_or_a_coefficient_of_velocity_equal_to_one_is_kept():
+    # L = x ẋ² (M = 2x, Γ = ½ ∂ₓM = 1 exactly): d/dt(2x ẋ) − ẋ² = 0, so 2x ẍ = −ẋ².
+    # L = t ẋ²/2 (∂ₜM = 1 exactly): d/dt(t ẋ) = 0, so t ẍ = −ẋ.
+    (x,) = coordinates("x")
+    zero = sp.Matrix([0])
+    assert christoffel_forcing(sp.Matrix([[2 * x]]), zero, 0, 0, None, [x]) == sp.Matrix(
+        [-(x.diff(t) ** 2)]
+    )
+    assert christoffel_forcing(sp.Matrix([[t]]), zero, 0, 0, None, [x]) == sp.Matrix([-x.diff(t)])
+
+
+def test_forces_that_are_not_a_sequence_or_not_expressions_are_named():
+    (x,) = coordinates("x")
+    M, b = sp.Matrix([[m]]), sp.Matrix([0])
+    with pytest.raises(LagrangeTypeError, match=r"^forces must be"):
+        christoffel_forcing(M, b, 0, 0, 5, [x])
+    message = "generalized force Φ for x(t) must be a scalar expression"
+    with pytest.raises(LagrangeTypeError, match=re.escape(message)):
+        christoffel_forcing(M, b, 0, 0, [[1, 2]], [x])
+
+
 def test_a_kinetic_or_potential_part_that_is_not_an_expression_is_named():
     (x,) = coordinates("x")
     M, b = sp.Matrix([[m]]), sp.Matrix([0])
