@@ -9,11 +9,12 @@ It reads mutmut's results (``mutants/lagrange_lib/*.meta``) and prints, per modu
 mutants made, killed (a test failed, or the mutant timed out), survived (every selected test
 passed), not covered (no test runs the mutated function), and the score
 
-    killed / (made − equivalent)
+    killed / (made − equivalent − not run)
 
-where *equivalent* mutants are those listed in ``benchmarks/mutation_equivalents.toml`` with a
-reason: changes that cannot alter any result (a default that is always overridden, an order of
-checks that gives the same error). Each entry names the mutated function and the changed line
+(the mutants an interrupted run has not reached count neither way), where *equivalent*
+mutants are those listed in ``benchmarks/mutation_equivalents.toml`` with a reason: changes
+that cannot alter any result (a default that is always overridden, an order of checks that
+gives the same error). Each entry names the mutated function and the changed line
 as ``mutmut show`` prints it. Every other survivor is listed with its diff, so that it can be
 killed by a new test or, when it truly is equivalent, entered in that file with its reason.
 """
