@@ -1,7 +1,9 @@
 """Behaviour of lagrange_lib.system that the mutation run showed no other test checked.
 
 Positions and drawings of a driven system at times other than 0, the messages of refused
-configurations and initial states, the solver settings that reach scipy, and the repr.
+configurations and initial states, the solver settings that reach scipy, the repr, the
+default sketch, and what System says of particles, positions, forces, constraints and
+sketches it refuses.
 """
 
 from __future__ import annotations
@@ -15,8 +17,8 @@ import sympy as sp
 from scipy.integrate import solve_ivp
 
 from lagrange_lib import Particle, System, coordinates, t
-from lagrange_lib.errors import PositionError, StateError
-from lagrange_lib.sketch import Circle, Pulley, Rod, Support
+from lagrange_lib.errors import ConstraintError, LagrangeTypeError, PositionError, StateError
+from lagrange_lib.sketch import Circle, Pulley, Rod, Support, chain
 
 M, L, G, A, NU = sp.symbols("m l g a nu", positive=True)
 DRIVEN = {"m": 1.0, "l": 0.8, "g": 9.81, "a": 0.3, "nu": 2.0}
@@ -245,3 +247,122 @@ def test_a_start_that_is_not_finite_is_named_as_such_even_off_the_constraint():
     s = pendulum_on_a_circle()
     with pytest.raises(StateError, match=re.escape("the initial state is not finite in x_dot")):
         s.simulate(CIRCLE, [1.2, 0.0, float("nan"), 0.0], (0.0, 1.0))
+
+
+# --- what System makes of its arguments, and the messages of those it refuses ----------------
+
+
+def two_coordinates():
+    """A particle in the plane at (q1, q2), and its coordinates."""
+    q1, q2 = coordinates("q1 q2")
+    return Particle(M, sp.Matrix([q1, q2])), (q1, q2)
+
+
+def refusal(error, message):
+    """pytest.raises for ``error`` whose message contains ``message`` word for word."""
+    return pytest.raises(error, match=re.escape(message))
+
+
+def test_particles_that_are_not_a_list_or_are_none_at_all_are_refused_by_name():
+    body, coords = two_coordinates()
+    with refusal(LagrangeTypeError, "particles must be a list, got int 5."):
+        System(5, coords)
+    with refusal(PositionError, "a system needs at least one Particle."):
+        System([], coords)
+
+
+def test_a_potential_given_as_text_is_refused_by_name():
+    body, coords = two_coordinates()
+    with refusal(LagrangeTypeError, "potential is the string 'g*q2'; pass a sympy expression."):
+        System(body, coords, potential="g*q2")
+
+
+def test_the_default_sketch_is_a_chain_in_the_plane_and_nothing_in_space():
+    q1, q2 = coordinates("q1 q2")
+    plane = System([Particle(M, sp.Matrix([q1, 0])), Particle(M, sp.Matrix([q1, q2]))], (q1, q2))
+    assert plane.sketch == tuple(chain(2))
+    assert plane.sketch == (Support((0, 0)), Rod((0, 0), 0), Rod(0, 1))
+    space = System(Particle(M, sp.Matrix([q1, q2, 0])), (q1, q2))
+    assert space.sketch == ()
+
+
+def test_a_position_in_a_twin_of_a_coordinate_names_the_twin_and_the_particle():
+    # phi(t) made without coordinates() prints as the coordinate phi(t), but it is another
+    # function (not real): the position would not depend on the coordinate at all.
+    (phi,) = coordinates("phi")
+    twin = sp.Function("phi")(t)
+    assert twin != phi and str(twin) == str(phi)
+    good = Particle(M, L * sp.Matrix([sp.sin(phi), -sp.cos(phi)]))
+    bad = Particle(M, L * sp.Matrix([sp.sin(twin), -sp.cos(phi)]))
+    with refusal(
+        PositionError,
+        "position of particle 1 uses phi(t) with other assumptions than the coordinate of that "
+        "name; make both with coordinates().",
+    ):
+        System([good, bad], [phi])
+    stray = Particle(M, sp.Matrix([sp.Function("psi")(t), 0]))
+    with refusal(
+        PositionError,
+        "position of particle 1 depends on psi(t), which is not among the coordinates phi(t);",
+    ):
+        System([good, stray], [phi])
+
+
+def test_a_position_that_holds_a_velocity_is_refused():
+    (x,) = coordinates("x")
+    with refusal(
+        PositionError,
+        "position of particle 0 contains a velocity; a transformation relation r(q, t) depends "
+        "on coordinates and time only.",
+    ):
+        System(Particle(M, sp.Matrix([x + x.diff(t), 0])), [x])
+
+
+def test_forces_that_are_not_a_list_are_refused_by_name():
+    body, coords = two_coordinates()
+    with refusal(LagrangeTypeError, "forces must be a list, got int 5."):
+        System(body, coords, forces=5)
+
+
+def test_a_single_constraint_and_an_eq_are_kept_as_f_of_f_equal_zero():
+    body, (q1, q2) = two_coordinates()
+    assert System(body, (q1, q2), constraints=q1 - 2 * q2).constraints == (q1 - 2 * q2,)
+    assert System(body, (q1, q2), constraints=sp.Eq(q1, 2 * q2)).constraints == (q1 - 2 * q2,)
+    eq = System(body, (q1, q2), constraints=[q1 + q2, sp.Eq(q1**2, 2 * q2)])
+    assert eq.constraints == (q1 + q2, q1**2 - 2 * q2)
+    with refusal(LagrangeTypeError, "constraint 0 is the string 'q1 - q2'; write it as a sympy"):
+        System(body, (q1, q2), constraints="q1 - q2")
+
+
+@pytest.mark.parametrize(
+    ("equation", "value"), [((1, 1), "True"), ((1, 2), "False")], ids=["true", "false"]
+)
+def test_an_eq_that_sympy_already_evaluated_is_refused(equation, value):
+    body, (q1, q2) = two_coordinates()
+    with refusal(
+        ConstraintError,
+        f"constraint 1 is {value}: an Eq that sympy already evaluated; pass the expression f of "
+        "f = 0 itself.",
+    ):
+        System(body, (q1, q2), constraints=[q1 - q2, sp.Eq(*equation)])
+
+
+def test_constraints_that_are_not_a_list_or_not_expressions_are_refused_by_name():
+    body, (q1, q2) = two_coordinates()
+    with refusal(LagrangeTypeError, "constraints must be a list, got int 5."):
+        System(body, (q1, q2), constraints=5)
+    with refusal(LagrangeTypeError, "constraint 1 must be a scalar expression, got list."):
+        System(body, (q1, q2), constraints=[q1 - q2, [q1]])
+
+
+def test_a_sketch_in_a_function_that_is_not_a_coordinate_names_it():
+    # psi(t) has no free symbol but t: only the function itself shows that it is foreign.
+    body, coords = two_coordinates()
+    psi = sp.Function("psi")(t)
+    with refusal(
+        PositionError,
+        "the sketch uses psi(t), which is neither a coordinate nor a parameter of the system;",
+    ):
+        System(body, coords, sketch=[Support((psi, 0)), Rod((psi, 0), 0)])
+    with refusal(PositionError, "the sketch uses b, psi(t), which is neither"):
+        System(body, coords, sketch=[Support((psi, sp.Symbol("b")))])
