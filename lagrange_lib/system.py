@@ -178,9 +178,7 @@ class System:
         self.sketch: tuple[Primitive, ...] = tuple(as_sequence(sketch, "sketch"))
         self._check_sketch()  # a malformed sketch is refused now, not at the first figure
         if self.constraints:  # and malformed or dependent constraints now, not at a solve
-            self._constraint_rows  # noqa: B018 (reads, and so checks, every constraint)
-            if len(self.constraints) > 1:
-                self._check_constraint_rank()
+            self._check_constraint_rank()  # reads, and so checks, every constraint's row
 
     def _check_positions(self):
         names = {str(c): c for c in self.coordinates}
@@ -453,6 +451,10 @@ class System:
 
     def _check_constraint_rank(self) -> None:
         """Refuse a constraint whose row a is a combination of the rows before it.
+
+        The first row is judged too, also when it is the only one: a constraint whose row
+        vanishes identically (sin²q + cos²q − 1 = 0, or a Pfaffian whose coefficients are all
+        zero) says nothing of q̇, and its multiplier is undetermined.
 
         The rows are evaluated at three generic configurations where they are finite. The
         coordinates are drawn from (0.3, 1.3), and from boxes halved towards 0 when the rows

@@ -366,3 +366,26 @@ def test_a_sketch_in_a_function_that_is_not_a_coordinate_names_it():
         System(body, coords, sketch=[Support((psi, 0)), Rod((psi, 0), 0)])
     with refusal(PositionError, "the sketch uses b, psi(t), which is neither"):
         System(body, coords, sketch=[Support((psi, sp.Symbol("b")))])
+
+
+@pytest.mark.parametrize("alone", [True, False], ids=["alone", "first-of-two"])
+def test_a_constraint_whose_row_vanishes_identically_is_refused_when_the_system_is_made(alone):
+    # sin²q1 + cos²q1 − 1 involves q1 but is 0 everywhere: its row a = (0, 0) leaves its
+    # multiplier undetermined. Alone or first, it is refused at once, not at the first solve.
+    body, (q1, q2) = two_coordinates()
+    empty = sp.sin(q1) ** 2 + sp.cos(q1) ** 2 - 1
+    constraints = [empty] if alone else [empty, q1 - q2]
+    with refusal(
+        ConstraintError,
+        f"constraint 0, {empty} = 0, is not independent of the coordinates: its row a = [0, 0]",
+    ):
+        System(body, (q1, q2), constraints=constraints)
+
+
+def test_a_lone_pfaffian_with_vanishing_coefficients_is_refused_and_a_lone_good_one_kept():
+    body, (q1, q2) = two_coordinates()
+    pfaffian = (sp.sin(q2) ** 2 + sp.cos(q2) ** 2 - 1) * q1.diff(t)
+    with refusal(ConstraintError, f"constraint 0, {pfaffian} = 0, is not independent of the"):
+        System(body, (q1, q2), constraints=[pfaffian])
+    kept = System(body, (q1, q2), constraints=[q1 - 2 * q2])
+    assert kept.constraint_matrix[0] == sp.Matrix([[1, -2]])
