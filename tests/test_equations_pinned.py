@@ -23,6 +23,7 @@ from lagrange_lib import (
     coordinates,
     energy_function,
     generalized_forces,
+    kinetic_energy_parts,
     linear_in_accelerations,
     pfaffian_form,
     polar,
@@ -272,6 +273,24 @@ def test_a_kinetic_or_potential_part_that_is_not_an_expression_is_named():
         christoffel_forcing(M, b, [1, 2], 0, None, [x])
     with pytest.raises(LagrangeTypeError, match=re.escape("the potential must be a scalar")):
         christoffel_forcing(M, b, 0, [1, 2], None, [x])
+
+
+def test_kinetic_energy_parts_name_the_masses_and_positions_they_refuse():
+    x, y = coordinates("x y")
+    r = sp.Matrix([x, y])
+    with pytest.raises(LagrangeTypeError, match=re.escape("masses must be a list, got int 5.")):
+        kinetic_energy_parts(5, [r], [x, y])
+    with pytest.raises(
+        LagrangeTypeError, match=re.escape("mass is the string 'm'; pass a sympy expression.")
+    ):
+        kinetic_energy_parts(["m"], [r], [x, y])
+    with pytest.raises(
+        PositionError,
+        match=re.escape("particle position must have 2 or 3 Cartesian components, got 1."),
+    ):
+        kinetic_energy_parts([m], [[x]], [x, y])
+    with pytest.raises(PositionError, match=re.escape("give one mass per position (2), got 1.")):
+        kinetic_energy_parts([m], [r, 2 * r], [x, y])
 
 
 @pytest.mark.parametrize("n", [3, 4, 5], ids=["adjugate", "LU", "LU of 5"])

@@ -318,10 +318,12 @@ def test_a_position_that_holds_a_velocity_is_refused():
         System(Particle(M, sp.Matrix([x + x.diff(t), 0])), [x])
 
 
-def test_forces_that_are_not_a_list_are_refused_by_name():
+def test_forces_or_a_sketch_that_are_not_a_list_are_refused_by_name():
     body, coords = two_coordinates()
     with refusal(LagrangeTypeError, "forces must be a list, got int 5."):
         System(body, coords, forces=5)
+    with refusal(LagrangeTypeError, "sketch must be a list, got int 5."):
+        System(body, coords, sketch=5)
 
 
 def test_a_single_constraint_and_an_eq_are_kept_as_f_of_f_equal_zero():
