@@ -17,7 +17,13 @@ import sympy as sp
 from scipy.integrate import solve_ivp
 
 from lagrange_lib import Particle, System, coordinates, t
-from lagrange_lib.errors import ConstraintError, LagrangeTypeError, PositionError, StateError
+from lagrange_lib.errors import (
+    ConstraintError,
+    LagrangeTypeError,
+    MassError,
+    PositionError,
+    StateError,
+)
 from lagrange_lib.sketch import Circle, Pulley, Rod, Support, chain
 
 M, L, G, A, NU = sp.symbols("m l g a nu", positive=True)
@@ -261,6 +267,18 @@ def two_coordinates():
 def refusal(error, message):
     """pytest.raises for ``error`` whose message contains ``message`` word for word."""
     return pytest.raises(error, match=re.escape(message))
+
+
+def test_a_mass_that_is_infinite_or_may_be_complex_is_refused_and_a_position_is_named():
+    # oo is positive and real, and k + i (k a symbol without assumptions) is not known to be
+    # complex: only the search for oo and i finds them.
+    k = sp.Symbol("k")
+    for mass in (sp.oo, k + sp.I, 3 * sp.I * k):
+        with refusal(MassError, f"mass {mass} must be a positive, finite number or symbol."):
+            Particle(mass, sp.Matrix([t, 0]))
+    assert Particle(k, sp.Matrix([t, 0])).mass == k
+    with refusal(PositionError, "particle position must have 2 or 3 Cartesian components, got 1."):
+        Particle(M, [t])
 
 
 def test_particles_that_are_not_a_list_or_are_none_at_all_are_refused_by_name():
