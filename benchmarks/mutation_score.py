@@ -6,8 +6,8 @@ listed in ``[tool.mutmut]`` of pyproject.toml, against the fast library tests of
     .venv/bin/python benchmarks/mutation_score.py [--markdown PATH]
 
 It reads mutmut's results (``mutants/lagrange_lib/*.meta``) and prints, per module: the
-mutants made, killed (a test failed, or the mutant timed out), survived (every selected test
-passed), not covered (no test runs the mutated function), and the score
+mutants made, run, killed (a test failed, or the mutant timed out), survived (every selected
+test passed), not covered (no test runs the mutated function), and the score
 
     killed / (made − equivalent − not run)
 
@@ -96,16 +96,20 @@ def classify(module: str, codes: dict, known: list[dict]) -> tuple[Counter, list
     return counts, unexplained, explained
 
 
-def score(counts: Counter) -> float:
-    """killed / (made − equivalent − not run), in per cent."""
+def score(counts: Counter) -> float | None:
+    """killed / (made − equivalent − not run), in per cent; None when no mutant counts."""
     tested = counts["made"] - counts["equivalent"] - counts["not run"]
-    return 100 * counts["killed"] / tested if tested else 0.0
+    return 100 * counts["killed"] / tested if tested else None
 
 
 def row(name: str, counts: Counter) -> str:
+    """One line of the table; a module none of whose mutants ran has no score ("—")."""
+    value = score(counts)
+    shown = "—" if value is None else f"{value:.1f} %"
+    run = counts["made"] - counts["not run"]
     return (
-        f"| {name} | {counts['made']} | {counts['killed']} | {counts['survived']} | "
-        f"{counts['not covered']} | {counts['equivalent']} | {score(counts):.1f} % |"
+        f"| {name} | {counts['made']} | {run} | {counts['killed']} | {counts['survived']} | "
+        f"{counts['not covered']} | {counts['equivalent']} | {shown} |"
     )
 
 
@@ -120,8 +124,8 @@ def main() -> int:
         return 2
     known = equivalents()
     lines = [
-        "| module | made | killed | survived | not covered | equivalent | score |",
-        "|---|---:|---:|---:|---:|---:|---:|",
+        "| module | made | run | killed | survived | not covered | equivalent | score |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|",
     ]
     total, unexplained, explained = Counter(), [], []
     for module, codes in results().items():
