@@ -25,7 +25,7 @@ import sympy as sp
 from scipy.optimize import root
 
 from ._plain import PlainCoordinates
-from ._simplify import is_zero
+from ._simplify import is_zero, tidy
 from .coordinates import as_expression, as_force, as_position, as_sequence, check_coordinates, t
 from .equations import (
     christoffel_forcing,
@@ -456,13 +456,15 @@ class System:
         vanishes identically (sin²q + cos²q − 1 = 0, or a Pfaffian whose coefficients are all
         zero) says nothing of q̇, and its multiplier is undetermined.
 
-        The rows are evaluated at three generic configurations where they are finite. The
+        The rows are tidied first, so that a coefficient such as sin²q + cos²q − 1 is the
+        exact 0 it is, not a rounding error that the scaling below would make a unit row.
+        They are then evaluated at three generic configurations where they are finite. The
         coordinates are drawn from (0.3, 1.3), and from boxes halved towards 0 when the rows
         are not finite there (a bead on z = √(1 − x² − y²) has rows only where x² + y² < 1);
         the parameters and the time keep draws from (0.3, 1.3). Rows finite nowhere in 30
         draws are not judged here.
         """
-        a = self._constraint_rows[0]
+        a = self._constraint_rows[0].applyfunc(tidy)
         symbols = sorted(a.free_symbols, key=str)
         coordinate = np.array([s in self._plain.q for s in symbols], dtype=bool)
         rows = sp.lambdify(symbols, a, ["numpy", "scipy"])  # scipy: besselj, gamma, …
