@@ -148,9 +148,9 @@ test: $(STAMP) browser tex book
 # The mutation score of the core modules ([tool.mutmut] in pyproject.toml) against the fast
 # library tests. Run by hand, like the benchmarks: a whole run takes hours on two cores. mutmut
 # keeps its verdicts in mutants/ and runs again only what a change can alter (the mutants of an
-# edited function, the survivors of an edited test file), so an interrupted run resumes where
-# it stopped; `rm -rf mutants` first for a run from scratch. The report (made, killed, survived,
-# equivalent, not run, per module) lands in _build/mutants/report.md.
+# edited function, and those of the functions an edited test file reaches), so an interrupted
+# run resumes where it stopped; `rm -rf mutants` first for a run from scratch. The report (made,
+# run, killed, survived, equivalent, per module) lands in _build/mutants/report.md.
 mutants: $(STAMP)
 	$(BIN)/mutmut run --max-children $(JOBS)
 	$(BIN)/python benchmarks/mutation_score.py
