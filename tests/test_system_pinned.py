@@ -281,7 +281,7 @@ def test_a_mass_that_is_infinite_or_may_be_complex_is_refused_and_a_position_is_
         Particle(M, [t])
 
 
-def test_particles_that_are_not_a_list_or_are_none_at_all_are_refused_by_name():
+def test_particles_that_are_not_a_list_or_an_empty_list_are_refused_by_name():
     body, coords = two_coordinates()
     with refusal(LagrangeTypeError, "particles must be a list, got int 5."):
         System(5, coords)
